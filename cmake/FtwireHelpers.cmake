@@ -1,0 +1,65 @@
+# Helpers so every library, service, test and benchmark is declared the same way.
+
+set(FTWIRE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+                    -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+if(FTWIRE_WERROR)
+  list(APPEND FTWIRE_WARNINGS -Werror)
+endif()
+
+# Adds every immediate child folder of `dir` that has a CMakeLists.txt (sorted).
+function(ftwire_add_subdirectories dir)
+  file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${child}/CMakeLists.txt)
+      add_subdirectory(${dir}/${child})
+    endif()
+  endforeach()
+endfunction()
+
+# ftwire_add_library(<name> SOURCES ... DEPS ...)
+# Target ftwire_<name>, alias ftwire::<name>, public headers in include/ftwire/<name>/.
+function(ftwire_add_library name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(ftwire_${name} STATIC ${A_SOURCES})
+  add_library(ftwire::${name} ALIAS ftwire_${name})
+  target_include_directories(ftwire_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(ftwire_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+  target_compile_options(ftwire_${name} PRIVATE ${FTWIRE_WARNINGS})
+endfunction()
+
+# ftwire_add_executable(<name> SOURCES ... DEPS ...): binary bin/<name>.
+function(ftwire_add_executable name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS})
+  target_compile_options(${name} PRIVATE ${FTWIRE_WARNINGS})
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+# ftwire_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+function(ftwire_add_gtest name)
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_options(${name} PRIVATE ${FTWIRE_WARNINGS})
+  target_compile_definitions(${name} PRIVATE FTWIRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                             FTWIRE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 300)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
+endfunction()
+
+# ftwire_add_benchmark(<name> SOURCES ... DEPS ...): not a test; run with tests/bench/run.
+function(ftwire_add_benchmark name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT FTWIRE_BUILD_BENCH)
+    return()
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} benchmark::benchmark)
+  target_compile_options(${name} PRIVATE ${FTWIRE_WARNINGS})
+  target_compile_definitions(${name} PRIVATE FTWIRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()

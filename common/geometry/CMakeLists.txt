@@ -1,0 +1,1 @@
+ftwire_add_library(geometry SOURCES src/se3.cpp DEPS Eigen3::Eigen)

@@ -1,0 +1,52 @@
+#pragma once
+/// @file Forward model Φ(a): wire state a = μ(0) → shape, tip pose, Jacobian, stability.
+///
+/// a = (τ1, τ2, τ3, f1, f2, f3): torque first, N·m and N, in the base gripper's wire frame
+/// (origin at the base point, body x along the tangent). ODEs and conventions: DESIGN.md §3.
+#include <string>
+#include <vector>
+
+#include "ftwire/rod/wire_params.hpp"
+
+namespace ftwire::rod {
+
+enum class Integrator {
+  kLieRk4,  ///< fixed-step RK4 on the Lie group (frames stay orthonormal); fast default
+  kCvode,   ///< SUNDIALS CVODE (adaptive BDF/Adams), the reference
+};
+
+struct ForwardOptions {
+  int points = 100;          ///< number m of output centreline points, t_k = k·L/(m−1)
+  bool jacobian = true;      ///< integrate M, J and return J(L)
+  bool stability = true;     ///< det J sign test on (0, L] (implies jacobian)
+  bool frames = false;       ///< return the rotation q(t_k) at each point
+  bool self_intersection = true;  ///< check non-adjacent parts closer than 2·radius
+  Integrator integrator = Integrator::kLieRk4;
+  int steps = 0;             ///< fixed-step count for kLieRk4; 0 = documented default
+  double rtol = 1e-8;        ///< CVODE relative tolerance
+  double atol = 1e-10;       ///< CVODE absolute tolerance
+};
+
+struct ForwardResult {
+  bool ok = false;                  ///< false: see error (bad input or integrator failure)
+  std::string error;
+  std::vector<Vec3> points;         ///< centreline in the base wire frame, m
+  std::vector<Mat3> frames;         ///< R(t_k) base→body rotation (if requested)
+  Pose tip = Pose::Identity();      ///< q(L) = b, second gripper's wire frame in base frame
+  Mat6 jacobian = Mat6::Zero();     ///< J(L): δb (ω, v) ≈ J δa, right/body twist of q(L)
+  std::vector<double> det_t;        ///< arc lengths of the det J profile, m
+  std::vector<double> det;          ///< dimensionless det J at det_t
+  double min_singular = 0.0;        ///< smallest singular value of dimensionless J(L)
+  bool stable = false;              ///< det J(t) ≠ 0 on (0, L]
+  bool singular = false;            ///< a in the singular set (a2, a3, a5, a6 ≈ 0)
+  bool self_intersecting = false;
+};
+
+/// Solves the forward model for wire parameters p and base wrench a. Never throws on bad
+/// input: returns ok = false with a one-line error.
+ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& opt = {});
+
+/// True if a is in the singular set (DESIGN.md §3), tested on the dimensionless wrench.
+bool is_singular(const WireParams& p, const Vec6& a);
+
+}  // namespace ftwire::rod

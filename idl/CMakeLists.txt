@@ -1,0 +1,1 @@
+# placeholder: message types are added by the foundation work

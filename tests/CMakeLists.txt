@@ -1,0 +1,4 @@
+ftwire_add_subdirectories(unit)
+ftwire_add_subdirectories(integration)
+ftwire_add_subdirectories(e2e)
+ftwire_add_subdirectories(bench)
