@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ftwire/geometry/so3_series.hpp"
+
 namespace ftwire::geometry {
 
 Mat3 hat(const Vec3& w) {
@@ -15,65 +17,51 @@ Mat3 hat(const Vec3& w) {
 Vec3 vee(const Mat3& W) { return {0.5 * (W(2, 1) - W(1, 2)), 0.5 * (W(0, 2) - W(2, 0)), 0.5 * (W(1, 0) - W(0, 1))}; }
 
 Mat3 exp_so3(const Vec3& w) {
-  const double th2 = w.squaredNorm();
-  const double th = std::sqrt(th2);
-  double A = 0.0;
-  double B = 0.0;
-  if (th < 1e-4) {
-    A = 1.0 - th2 / 6.0 + th2 * th2 / 120.0;
-    B = 0.5 - th2 / 24.0 + th2 * th2 / 720.0;
-  } else {
-    A = std::sin(th) / th;
-    B = (1.0 - std::cos(th)) / th2;
-  }
+  const So3Coefficients k = so3_coefficients(w.squaredNorm());
   const Mat3 W = hat(w);
-  return Mat3::Identity() + A * W + B * W * W;
+  return Mat3::Identity() + k.A * W + k.B * W * W;
 }
 
 Vec3 log_so3(const Mat3& R) {
-  const double cos_th = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
-  const double th = std::acos(cos_th);
-  if (th < 1e-4) {
-    // sin(th)/th ≈ 1 - th²/6
-    return vee(R) * (1.0 + th * th / 6.0);
+  // θ from atan2(sin θ, cos θ): accurate to round-off at 0 and π (acos is not).
+  const Vec3 s = vee(R);  // sin θ · axis
+  const double sin_th = s.norm();
+  const double cos_th = 0.5 * (R.trace() - 1.0);
+  const double th = std::atan2(sin_th, cos_th);
+  if (th < 0.25) {
+    // θ / sin θ from the series of A = sin θ / θ.
+    return s / so3_coefficients(th * th).A;
   }
   if (M_PI - th < 1e-3) {
-    // Near π: axis from the symmetric part, sign from the skew part.
+    // Near π the skew part vanishes: axis from the symmetric part (1 − cos θ) a aᵀ, sign from
+    // the skew part when it is still readable.
     const Mat3 S = 0.5 * (R + R.transpose()) - cos_th * Mat3::Identity();
     int k = 0;
     S.diagonal().maxCoeff(&k);
     Vec3 axis = S.col(k) / std::sqrt(std::max(S(k, k), 1e-300));
     axis.normalize();
-    const Vec3 s = vee(R);
     if (axis.dot(s) < 0.0) axis = -axis;
     return axis * th;
   }
-  return vee(R) * (th / std::sin(th));
+  return s * (th / sin_th);
 }
 
 namespace {
 /// Left Jacobian V(ω) of SO(3), so that exp_se3 translation is V v.
 Mat3 left_jacobian(const Vec3& w) {
-  const double th2 = w.squaredNorm();
-  const double th = std::sqrt(th2);
-  double B = 0.0;
-  double C = 0.0;
-  if (th < 1e-4) {
-    B = 0.5 - th2 / 24.0;
-    C = 1.0 / 6.0 - th2 / 120.0;
-  } else {
-    B = (1.0 - std::cos(th)) / th2;
-    C = (th - std::sin(th)) / (th2 * th);
-  }
+  const So3Coefficients k = so3_coefficients(w.squaredNorm());
   const Mat3 W = hat(w);
-  return Mat3::Identity() + B * W + C * W * W;
+  return Mat3::Identity() + k.B * W + k.C * W * W;
 }
 }  // namespace
 
 Pose exp_se3(const Vec6& xi) {
   const Vec3 w = xi.head<3>();
   const Vec3 v = xi.tail<3>();
-  return make_pose(exp_so3(w), left_jacobian(w) * v);
+  const So3Coefficients k = so3_coefficients(w.squaredNorm());
+  const Mat3 W = hat(w);
+  const Mat3 W2 = W * W;
+  return make_pose(Mat3::Identity() + k.A * W + k.B * W2, v + k.B * (W * v) + k.C * (W2 * v));
 }
 
 Vec6 log_se3(const Pose& T) {

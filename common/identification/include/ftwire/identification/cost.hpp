@@ -1,0 +1,64 @@
+#pragma once
+/// @file The identification cost: which one, how residuals are weighted, how the model is run.
+///
+/// Both costs produce a residual vector r(η) of twists (rotation first, DESIGN.md §3) and the
+/// cost is ‖r‖². Rotation and translation are mixed by **one documented weighting** used by both:
+///
+///     r = (ω [rad], v [m] / ℓ)        ℓ = CostOptions::length_scale_m
+///
+/// i.e. ℓ metres of translation weigh as much as 1 rad of rotation. Default ℓ = 0 means "the
+/// geometric centre of the L bounds, √(L_min·L_max)": a rotation θ of the second gripper moves
+/// points at a lever arm of order L by θ·L, so with ℓ ≈ L both parts of a twist carry similar
+/// information. ℓ is fixed per estimator — deliberately **not** the current candidate L, or the
+/// optimiser could shrink the translation residuals by growing L.
+#include <Eigen/Core>
+#include <span>
+#include <string>
+
+#include "ftwire/identification/sample.hpp"
+#include "ftwire/rod/forward.hpp"
+
+namespace ftwire::identification {
+
+enum class CostKind {
+  /// Σ_i ‖J_η(ã*_i)·δã_i − δb̃_i‖², δã_i = ã_{i+1} − ã_i, δb̃_i = log(b̃_i⁻¹ b̃_{i+1}) (thesis
+  /// eq. 4.6). Needs the model Jacobian; insensitive to constant offsets of ã or b̃.
+  kDifferential,
+  /// Σ_i ‖log(Γ_η(ã_i)⁻¹ b̃_i)‖²: predicted against measured tip pose. Needs only the tip pose.
+  kAbsolute,
+};
+
+/// Where the differential cost evaluates J_η between two samples.
+enum class JacobianPoint {
+  /// J_η(½(ã_i + ã_{i+1})): the midpoint rule. The model error of a finite step is O(‖δa‖³)
+  /// (the first-order BCH commutator term cancels too), so noise-free data are fitted exactly
+  /// to that order even with steps of tens of per cent of the wrench. Default.
+  kMidpoint,
+  /// J_η(ã_i) as written in the thesis: model error O(‖δa‖²), biased for large steps.
+  kStart,
+};
+
+struct CostOptions {
+  CostKind kind = CostKind::kAbsolute;
+  JacobianPoint jacobian_point = JacobianPoint::kMidpoint;
+  /// ℓ in r = (ω, v/ℓ), m. 0 = √(L_min·L_max) of the estimator's bounds (resolved by the
+  /// Estimator; the free functions below need ℓ > 0).
+  double length_scale_m = 0.0;
+  /// Fixed-step count of the Lie RK4 integrator per model evaluation (0 = rod default). The
+  /// integrator is fixed-step so the cost is a smooth function of η (finite differences work).
+  int integrator_steps = 0;
+};
+
+/// Number of residual entries for n samples (6·(n−1) differential, 6·n absolute; 0 if n = 0).
+int residual_count(CostKind kind, int samples);
+
+/// Rod-model options the costs use (no shape points, stability or self-intersection checks;
+/// Jacobian only when `jacobian`).
+rod::ForwardOptions model_options(const CostOptions& opt, bool jacobian);
+
+/// Residuals of the cost selected by opt.kind (see differential_cost.hpp, absolute_cost.hpp).
+/// Returns false if the rod model failed.
+bool residuals(const rod::WireParams& p, std::span<const Sample> samples, const CostOptions& opt,
+               Eigen::VectorXd& r);
+
+}  // namespace ftwire::identification
