@@ -6,11 +6,15 @@ if(FTWIRE_WERROR)
   list(APPEND FTWIRE_WARNINGS -Werror)
 endif()
 
-# Adds every immediate child folder of `dir` that has a CMakeLists.txt (sorted).
+# Adds every immediate child folder of `dir` that has a CMakeLists.txt (sorted), except the
+# names listed in FTWIRE_SKIP_PARTS (a development aid for building a subset).
 function(ftwire_add_subdirectories dir)
   file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${dir} ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*)
   list(SORT children)
   foreach(child ${children})
+    if(child IN_LIST FTWIRE_SKIP_PARTS)
+      continue()
+    endif()
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${child}/CMakeLists.txt)
       add_subdirectory(${dir}/${child})
     endif()

@@ -1,3 +1,4 @@
+add_subdirectory(support)
 ftwire_add_subdirectories(unit)
 ftwire_add_subdirectories(integration)
 ftwire_add_subdirectories(e2e)

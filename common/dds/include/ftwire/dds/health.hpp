@@ -1,0 +1,61 @@
+#pragma once
+/// @file Health publisher: a thread that publishes wire_msgs/Health at a fixed rate (1 Hz by
+/// default) with state, message rates in and out, last error, resident memory and CPU use.
+#include <wire_msgs/msg/HealthPubSubTypes.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/topics.hpp"
+
+namespace ftwire::dds {
+
+enum class HealthState : std::uint8_t { kStarting = 0, kOk = 1, kDegraded = 2, kError = 3, kStopping = 4 };
+
+class HealthPublisher {
+ public:
+  HealthPublisher(std::shared_ptr<Participant> participant, std::string service, double rate_hz = 1.0);
+  ~HealthPublisher();
+  HealthPublisher(const HealthPublisher&) = delete;
+  HealthPublisher& operator=(const HealthPublisher&) = delete;
+
+  /// Counts one message received / published (thread-safe, lock-free).
+  void count_in(std::uint64_t n = 1) { in_.fetch_add(n, std::memory_order_relaxed); }
+  void count_out(std::uint64_t n = 1) { out_.fetch_add(n, std::memory_order_relaxed); }
+  void set_state(HealthState s) { state_.store(s); }
+  HealthState state() const { return state_.load(); }
+  /// Records the last error (and sets state to degraded if it was ok).
+  void set_error(const std::string& e);
+  /// Publishes one report now (also called by the thread).
+  void publish_now();
+  /// Stops the thread after one last report with state kStopping.
+  void stop();
+
+ private:
+  void run();
+  Publisher<wire_msgs::msg::HealthPubSubType> writer_;
+  std::string service_;
+  std::string host_;
+  double period_s_;
+  std::atomic<std::uint64_t> in_{0};
+  std::atomic<std::uint64_t> out_{0};
+  std::atomic<HealthState> state_{HealthState::kStarting};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::string last_error_;
+  std::uint64_t last_in_ = 0;
+  std::uint64_t last_out_ = 0;
+  double last_cpu_ = 0.0;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_report_;
+  std::thread thread_;
+};
+
+}  // namespace ftwire::dds

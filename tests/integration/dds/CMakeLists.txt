@@ -1,0 +1,7 @@
+ftwire_add_executable(ftwire_echo_peer SOURCES echo_peer.cpp DEPS ftwire::dds)
+target_include_directories(ftwire_echo_peer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+ftwire_add_gtest(dds_roundtrip_test SOURCES roundtrip_test.cpp
+  DEPS ftwire::dds ftwire_test_support LABELS integration TIMEOUT 240)
+target_include_directories(dds_roundtrip_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(dds_roundtrip_test ftwire_echo_peer)
