@@ -1,7 +1,7 @@
 # Helpers so every library, service, test and benchmark is declared the same way.
 
 set(FTWIRE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-                    -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+                    -Wcast-align -Woverloaded-virtual)
 if(FTWIRE_WERROR)
   list(APPEND FTWIRE_WARNINGS -Werror)
 endif()

@@ -1,4 +1,18 @@
 file(GLOB FTWIRE_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+# A subcommand file may need a library that a partial build (FTWIRE_SKIP_PARTS) leaves out.
+set(requires_model rod)
+set(requires_sim sim)
+set(requires_identify identification)
+set(requires_calibrate sensing)
+set(requires_plan planning)
+set(commands "")
+foreach(file ${FTWIRE_CLI_COMMANDS})
+  get_filename_component(cmd ${file} NAME_WE)
+  if(DEFINED requires_${cmd} AND NOT TARGET ftwire_${requires_${cmd}})
+    continue()
+  endif()
+  list(APPEND commands ${file})
+endforeach()
 # The CLI links every project library that exists (commands use them directly).
 set(FTWIRE_CLI_LIBS "")
 foreach(lib geometry rod sim sensing collision planning identification control learning dds config service)
@@ -6,6 +20,6 @@ foreach(lib geometry rod sim sensing collision planning identification control l
     list(APPEND FTWIRE_CLI_LIBS ftwire::${lib})
   endif()
 endforeach()
-ftwire_add_executable(ftwire SOURCES main.cpp ${FTWIRE_CLI_COMMANDS}
+ftwire_add_executable(ftwire SOURCES main.cpp ${commands}
   DEPS ${FTWIRE_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
