@@ -17,7 +17,8 @@ struct DdsOptions {
   std::string profiles_file;
 
   void add_to(CLI::App& app) {
-    app.add_option("-d,--domain", domain, "DDS domain id (default $FTWIRE_DOMAIN or 0)")->check(CLI::Range(0, 232));
+    app.add_option("-d,--domain", domain, "DDS domain id (default $FTWIRE_DOMAIN or 0)")
+        ->check(CLI::Range(0, 232));
     app.add_option("--discovery-server", discovery_server, "discovery server host:port");
     app.add_option("--profiles", profiles_file, "Fast DDS XML profiles file");
   }

@@ -13,8 +13,8 @@ Config Config::load_file(const std::string& path) {
     if (!n.IsMap()) throw ConfigError("config error: " + path + ": top level is not a mapping");
     return Config(n, path, "");
   } catch (const YAML::Exception& e) {
-    throw ConfigError("config error: " + path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                      ": " + e.msg);
+    throw ConfigError("config error: " + path + ": malformed YAML at line " +
+                      std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 
@@ -25,12 +25,14 @@ Config Config::from_string(const std::string& text, const std::string& name) {
     if (!n.IsMap()) throw ConfigError("config error: " + name + ": top level is not a mapping");
     return Config(n, name, "");
   } catch (const YAML::Exception& e) {
-    throw ConfigError("config error: " + name + ": malformed YAML at line " + std::to_string(e.mark.line + 1) +
-                      ": " + e.msg);
+    throw ConfigError("config error: " + name + ": malformed YAML at line " +
+                      std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 
-bool Config::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull(); }
+bool Config::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+}
 
 Config Config::section(const std::string& key) const {
   if (!has(key)) return Config(YAML::Node(YAML::NodeType::Map), file_, path(key));
@@ -42,16 +44,19 @@ double Config::number(const std::string& key, double fallback, double lo, double
   const double v = get<double>(key, fallback);
   if (!std::isfinite(v)) throw error(key, "not a finite number");
   if (v < lo || v > hi) {
-    throw error(key, "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw error(key, "value " + std::to_string(v) + " outside [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
   }
   return v;
 }
 
-std::vector<double> Config::numbers(const std::string& key, std::size_t n, const std::vector<double>& fallback) const {
+std::vector<double> Config::numbers(const std::string& key, std::size_t n,
+                                    const std::vector<double>& fallback) const {
   if (!has(key)) return fallback;
   if (!node_[key].IsSequence()) throw error(key, "expected a list of " + std::to_string(n) + " numbers");
   const auto v = convert<std::vector<double>>(key);
-  if (v.size() != n) throw error(key, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
+  if (v.size() != n)
+    throw error(key, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
   for (double x : v) {
     if (!std::isfinite(x)) throw error(key, "not a finite number");
   }

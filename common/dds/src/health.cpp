@@ -10,7 +10,8 @@
 
 namespace ftwire::dds {
 
-HealthPublisher::HealthPublisher(std::shared_ptr<Participant> participant, std::string service, double rate_hz)
+HealthPublisher::HealthPublisher(std::shared_ptr<Participant> participant, std::string service,
+                                 double rate_hz)
     : writer_(std::move(participant), topics::kHealth, Role::kHealth),
       service_(std::move(service)),
       period_s_(rate_hz > 0.0 ? 1.0 / rate_hz : 1.0),

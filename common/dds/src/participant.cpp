@@ -1,9 +1,10 @@
 #include "ftwire/dds/participant.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <sstream>
 #include <vector>
@@ -32,9 +33,9 @@ std::optional<std::string> ParticipantConfig::validate() const {
   }
   if (security.enabled) {
     const std::vector<std::pair<const char*, const std::string*>> files = {
-        {"identity_ca", &security.identity_ca},       {"identity_certificate", &security.identity_certificate},
-        {"private_key", &security.private_key},       {"permissions_ca", &security.permissions_ca},
-        {"governance", &security.governance},         {"permissions", &security.permissions}};
+        {"identity_ca", &security.identity_ca}, {"identity_certificate", &security.identity_certificate},
+        {"private_key", &security.private_key}, {"permissions_ca", &security.permissions_ca},
+        {"governance", &security.governance},   {"permissions", &security.permissions}};
     for (const auto& [key, path] : files) {
       if (path->empty() || !std::filesystem::exists(*path)) {
         return std::string("security.") + key + " file '" + *path + "' does not exist";
@@ -133,8 +134,7 @@ fd::Topic* Participant::topic(std::string_view name, const fd::TypeSupport& type
     return it->second->get_type_name() == type.get_type_name() ? it->second : nullptr;
   }
   if (participant_->find_type(type.get_type_name()).empty()) {
-    fd::TypeSupport copy = type;
-    if (copy.register_type(participant_) != ReturnCode_t::RETCODE_OK) return nullptr;
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) return nullptr;
   }
   fd::Topic* t = participant_->create_topic(std::string(name), type.get_type_name(), topic_qos(role));
   if (t != nullptr) topics_.emplace(std::string(name), t);

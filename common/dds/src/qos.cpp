@@ -72,11 +72,16 @@ fd::TopicQos topic_qos(Role role, const QosOptions& opt) {
 
 const char* role_name(Role role) {
   switch (role) {
-    case Role::kSensorStream: return "sensor";
-    case Role::kCommand: return "command";
-    case Role::kLatched: return "latched";
-    case Role::kReliable: return "reliable";
-    case Role::kHealth: return "health";
+    case Role::kSensorStream:
+      return "sensor";
+    case Role::kCommand:
+      return "command";
+    case Role::kLatched:
+      return "latched";
+    case Role::kReliable:
+      return "reliable";
+    case Role::kHealth:
+      return "health";
   }
   return "?";
 }

@@ -18,8 +18,8 @@ dds::ParticipantConfig participant_config(const config::Config& s, const std::st
   pc.profiles_file = s.get<std::string>("profiles_file", "");
   pc.discovery_server = s.get<std::string>("discovery_server", "");
   const auto sec = s.section("security");
-  sec.allow_only({"enabled", "identity_ca", "identity_certificate", "private_key", "permissions_ca", "governance",
-                  "permissions"});
+  sec.allow_only({"enabled", "identity_ca", "identity_certificate", "private_key", "permissions_ca",
+                  "governance", "permissions"});
   pc.security.enabled = sec.get<bool>("enabled", false);
   if (pc.security.enabled) {
     pc.security.identity_ca = sec.required<std::string>("identity_ca");
@@ -43,7 +43,8 @@ int run_service(Service& service, int argc, char** argv) {
   std::string discovery;
   app.add_option("-c,--config", config_file, "YAML configuration file (sections: dds, " + name + ")");
   app.add_option("-d,--domain", domain, "DDS domain id (overrides dds.domain_id)")->check(CLI::Range(0, 232));
-  app.add_option("--discovery-server", discovery, "discovery server host:port (overrides dds.discovery_server)");
+  app.add_option("--discovery-server", discovery,
+                 "discovery server host:port (overrides dds.discovery_server)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   service.add_options(app);
   try {
@@ -67,7 +68,8 @@ int run_service(Service& service, int argc, char** argv) {
   dds::ParticipantConfig pc;
   config::Config section;
   try {
-    const config::Config root = config_file.empty() ? config::Config() : config::Config::load_file(config_file);
+    const config::Config root =
+        config_file.empty() ? config::Config() : config::Config::load_file(config_file);
     root.allow_only({"dds", name});
     pc = participant_config(root.section("dds"), name);
     if (domain >= 0) pc.domain_id = domain;

@@ -15,12 +15,18 @@ namespace {
 
 const char* state_name(uint8_t s) {
   switch (s) {
-    case 0: return "starting";
-    case 1: return "ok";
-    case 2: return "degraded";
-    case 3: return "error";
-    case 4: return "stopping";
-    default: return "?";
+    case 0:
+      return "starting";
+    case 1:
+      return "ok";
+    case 2:
+      return "degraded";
+    case 3:
+      return "error";
+    case 4:
+      return "stopping";
+    default:
+      return "?";
   }
 }
 
@@ -32,7 +38,8 @@ struct StatusOptions {
 
 int run_status(const StatusOptions& o) {
   auto participant = o.dds.make_participant("ftwire-status");
-  dds::Subscriber<wire_msgs::msg::HealthPubSubType> health(participant, dds::topics::kHealth, dds::Role::kHealth);
+  dds::Subscriber<wire_msgs::msg::HealthPubSubType> health(participant, dds::topics::kHealth,
+                                                           dds::Role::kHealth);
   std::this_thread::sleep_for(std::chrono::duration<double>(o.wait_s));
   std::map<std::string, wire_msgs::msg::Health> latest;  // key: service@host:pid
   for (auto& h : health.take_all()) {
@@ -42,22 +49,23 @@ int run_status(const StatusOptions& o) {
     std::printf("[");
     bool first = true;
     for (const auto& [key, h] : latest) {
-      std::printf("%s{\"service\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"rate_in\":%.1f,"
-                  "\"rate_out\":%.1f,\"rss_mib\":%.1f,\"cpu_percent\":%.1f,\"uptime\":%.1f}",
-                  first ? "" : ",", h.service().c_str(), h.host().c_str(), h.pid(), state_name(h.state()), h.rate_in(),
-                  h.rate_out(), h.rss_mib(), h.cpu_percent(), h.uptime());
+      std::printf(
+          "%s{\"service\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"rate_in\":%.1f,"
+          "\"rate_out\":%.1f,\"rss_mib\":%.1f,\"cpu_percent\":%.1f,\"uptime\":%.1f}",
+          first ? "" : ",", h.service().c_str(), h.host().c_str(), h.pid(), state_name(h.state()),
+          h.rate_in(), h.rate_out(), h.rss_mib(), h.cpu_percent(), h.uptime());
       first = false;
     }
     std::printf("]\n");
   } else if (latest.empty()) {
     std::printf("no ftwire services seen on DDS domain %d within %.1f s\n", o.dds.domain, o.wait_s);
   } else {
-    std::printf("%-18s %-14s %7s %-9s %9s %9s %8s %6s %8s  %s\n", "SERVICE", "HOST", "PID", "STATE", "IN/s", "OUT/s",
-                "RSS MiB", "CPU%", "UPTIME", "LAST ERROR");
+    std::printf("%-18s %-14s %7s %-9s %9s %9s %8s %6s %8s  %s\n", "SERVICE", "HOST", "PID", "STATE", "IN/s",
+                "OUT/s", "RSS MiB", "CPU%", "UPTIME", "LAST ERROR");
     for (const auto& [key, h] : latest) {
-      std::printf("%-18s %-14s %7u %-9s %9.1f %9.1f %8.1f %6.1f %7.0fs  %s\n", h.service().c_str(), h.host().c_str(),
-                  h.pid(), state_name(h.state()), h.rate_in(), h.rate_out(), h.rss_mib(), h.cpu_percent(),
-                  h.uptime(), h.last_error().c_str());
+      std::printf("%-18s %-14s %7u %-9s %9.1f %9.1f %8.1f %6.1f %7.0fs  %s\n", h.service().c_str(),
+                  h.host().c_str(), h.pid(), state_name(h.state()), h.rate_in(), h.rate_out(), h.rss_mib(),
+                  h.cpu_percent(), h.uptime(), h.last_error().c_str());
     }
   }
   return latest.empty() ? 1 : 0;

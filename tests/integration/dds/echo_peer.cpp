@@ -21,7 +21,8 @@ struct Echo {
   std::unique_ptr<ftwire::dds::Publisher<PST>> out;
   std::unique_ptr<ftwire::dds::Subscriber<PST>> in;
   Echo(const std::shared_ptr<ftwire::dds::Participant>& p, const std::string& name) {
-    out = std::make_unique<ftwire::dds::Publisher<PST>>(p, "ftwire_test/out/" + name, ftwire::dds::Role::kReliable);
+    out = std::make_unique<ftwire::dds::Publisher<PST>>(p, "ftwire_test/out/" + name,
+                                                        ftwire::dds::Role::kReliable);
     auto* o = out.get();
     in = std::make_unique<ftwire::dds::Subscriber<PST>>(
         p, "ftwire_test/in/" + name, ftwire::dds::Role::kReliable,
@@ -49,7 +50,8 @@ int main(int argc, char** argv) {
   {
     auto echoes = std::apply(
         [&](auto... tags) {
-          return std::make_tuple(std::make_shared<Echo<typename decltype(tags)::type>>(participant, tags.name)...);
+          return std::make_tuple(
+              std::make_shared<Echo<typename decltype(tags)::type>>(participant, tags.name)...);
         },
         ftwire::test::all_message_types());
     std::cout << "ready" << std::endl;

@@ -68,17 +68,56 @@ struct Filler {
   }
 };
 
-inline void fill(builtin_interfaces::msg::Time& m, Filler& r) { m.sec(r.i32()); m.nanosec(r.u32() % 1000000000u + 1); }
-inline void fill(builtin_interfaces::msg::Duration& m, Filler& r) { m.sec(r.i32()); m.nanosec(r.u32() % 1000000000u + 1); }
-inline void fill(std_msgs::msg::Header& m, Filler& r) { fill(m.stamp(), r); m.frame_id(r.s()); }
-inline void fill(std_msgs::msg::ColorRGBA& m, Filler& r) { m.r(r.f()); m.g(r.f()); m.b(r.f()); m.a(r.f()); }
-inline void fill(geometry_msgs::msg::Vector3& m, Filler& r) { m.x(r.d()); m.y(r.d()); m.z(r.d()); }
-inline void fill(geometry_msgs::msg::Point& m, Filler& r) { m.x(r.d()); m.y(r.d()); m.z(r.d()); }
-inline void fill(geometry_msgs::msg::Quaternion& m, Filler& r) { m.x(r.d()); m.y(r.d()); m.z(r.d()); m.w(r.d()); }
-inline void fill(geometry_msgs::msg::Pose& m, Filler& r) { fill(m.position(), r); fill(m.orientation(), r); }
-inline void fill(geometry_msgs::msg::PoseStamped& m, Filler& r) { fill(m.header(), r); fill(m.pose(), r); }
-inline void fill(geometry_msgs::msg::Wrench& m, Filler& r) { fill(m.force(), r); fill(m.torque(), r); }
-inline void fill(geometry_msgs::msg::WrenchStamped& m, Filler& r) { fill(m.header(), r); fill(m.wrench(), r); }
+inline void fill(builtin_interfaces::msg::Time& m, Filler& r) {
+  m.sec(r.i32());
+  m.nanosec(r.u32() % 1000000000u + 1);
+}
+inline void fill(builtin_interfaces::msg::Duration& m, Filler& r) {
+  m.sec(r.i32());
+  m.nanosec(r.u32() % 1000000000u + 1);
+}
+inline void fill(std_msgs::msg::Header& m, Filler& r) {
+  fill(m.stamp(), r);
+  m.frame_id(r.s());
+}
+inline void fill(std_msgs::msg::ColorRGBA& m, Filler& r) {
+  m.r(r.f());
+  m.g(r.f());
+  m.b(r.f());
+  m.a(r.f());
+}
+inline void fill(geometry_msgs::msg::Vector3& m, Filler& r) {
+  m.x(r.d());
+  m.y(r.d());
+  m.z(r.d());
+}
+inline void fill(geometry_msgs::msg::Point& m, Filler& r) {
+  m.x(r.d());
+  m.y(r.d());
+  m.z(r.d());
+}
+inline void fill(geometry_msgs::msg::Quaternion& m, Filler& r) {
+  m.x(r.d());
+  m.y(r.d());
+  m.z(r.d());
+  m.w(r.d());
+}
+inline void fill(geometry_msgs::msg::Pose& m, Filler& r) {
+  fill(m.position(), r);
+  fill(m.orientation(), r);
+}
+inline void fill(geometry_msgs::msg::PoseStamped& m, Filler& r) {
+  fill(m.header(), r);
+  fill(m.pose(), r);
+}
+inline void fill(geometry_msgs::msg::Wrench& m, Filler& r) {
+  fill(m.force(), r);
+  fill(m.torque(), r);
+}
+inline void fill(geometry_msgs::msg::WrenchStamped& m, Filler& r) {
+  fill(m.header(), r);
+  fill(m.wrench(), r);
+}
 template <class T>
 void fill_seq(std::vector<T>& v, Filler& r) {
   v.resize(r.n());
@@ -88,14 +127,23 @@ inline void fill_bytes(std::vector<std::uint8_t>& v, Filler& r) {
   v.resize(r.n() * 7);
   for (auto& x : v) x = r.u8();
 }
-inline void fill(nav_msgs::msg::Path& m, Filler& r) { fill(m.header(), r); fill_seq(m.poses(), r); }
+inline void fill(nav_msgs::msg::Path& m, Filler& r) {
+  fill(m.header(), r);
+  fill_seq(m.poses(), r);
+}
 inline void fill(sensor_msgs::msg::CompressedImage& m, Filler& r) {
   fill(m.header(), r);
   m.format(r.s());
   fill_bytes(m.data(), r);
 }
-inline void fill(visualization_msgs::msg::UVCoordinate& m, Filler& r) { m.u(r.f()); m.v(r.f()); }
-inline void fill(visualization_msgs::msg::MeshFile& m, Filler& r) { m.filename(r.s()); fill_bytes(m.data(), r); }
+inline void fill(visualization_msgs::msg::UVCoordinate& m, Filler& r) {
+  m.u(r.f());
+  m.v(r.f());
+}
+inline void fill(visualization_msgs::msg::MeshFile& m, Filler& r) {
+  m.filename(r.s());
+  fill_bytes(m.data(), r);
+}
 inline void fill(visualization_msgs::msg::Marker& m, Filler& r) {
   fill(m.header(), r);
   m.ns(r.s());
@@ -300,16 +348,18 @@ inline auto all_message_types() {
   return std::make_tuple(
       Tag<TimePubSubType>{"Time"}, Tag<DurationPubSubType>{"Duration"}, Tag<HeaderPubSubType>{"Header"},
       Tag<ColorRGBAPubSubType>{"ColorRGBA"}, Tag<Vector3PubSubType>{"Vector3"}, Tag<PointPubSubType>{"Point"},
-      Tag<QuaternionPubSubType>{"Quaternion"}, Tag<PosePubSubType>{"Pose"}, Tag<PoseStampedPubSubType>{"PoseStamped"},
-      Tag<WrenchPubSubType>{"Wrench"}, Tag<WrenchStampedPubSubType>{"WrenchStamped"}, Tag<PathPubSubType>{"Path"},
+      Tag<QuaternionPubSubType>{"Quaternion"}, Tag<PosePubSubType>{"Pose"},
+      Tag<PoseStampedPubSubType>{"PoseStamped"}, Tag<WrenchPubSubType>{"Wrench"},
+      Tag<WrenchStampedPubSubType>{"WrenchStamped"}, Tag<PathPubSubType>{"Path"},
       Tag<CompressedImagePubSubType>{"CompressedImage"}, Tag<UVCoordinatePubSubType>{"UVCoordinate"},
-      Tag<MeshFilePubSubType>{"MeshFile"}, Tag<MarkerPubSubType>{"Marker"}, Tag<WireStatePubSubType>{"WireState"},
-      Tag<WireParamsPubSubType>{"WireParams"}, Tag<WireShapePubSubType>{"WireShape"},
-      Tag<ArmStatePubSubType>{"ArmState"}, Tag<GripperCommandPubSubType>{"GripperCommand"},
-      Tag<MarkerSetPubSubType>{"MarkerSet"}, Tag<ObstaclePubSubType>{"Obstacle"}, Tag<ScenePubSubType>{"Scene"},
-      Tag<WaypointPubSubType>{"Waypoint"}, Tag<PlanRequestPubSubType>{"PlanRequest"},
-      Tag<PlanResultPubSubType>{"PlanResult"}, Tag<TaskRequestPubSubType>{"TaskRequest"},
-      Tag<TaskStatusPubSubType>{"TaskStatus"}, Tag<HealthPubSubType>{"Health"}, Tag<EventPubSubType>{"Event"},
+      Tag<MeshFilePubSubType>{"MeshFile"}, Tag<MarkerPubSubType>{"Marker"},
+      Tag<WireStatePubSubType>{"WireState"}, Tag<WireParamsPubSubType>{"WireParams"},
+      Tag<WireShapePubSubType>{"WireShape"}, Tag<ArmStatePubSubType>{"ArmState"},
+      Tag<GripperCommandPubSubType>{"GripperCommand"}, Tag<MarkerSetPubSubType>{"MarkerSet"},
+      Tag<ObstaclePubSubType>{"Obstacle"}, Tag<ScenePubSubType>{"Scene"}, Tag<WaypointPubSubType>{"Waypoint"},
+      Tag<PlanRequestPubSubType>{"PlanRequest"}, Tag<PlanResultPubSubType>{"PlanResult"},
+      Tag<TaskRequestPubSubType>{"TaskRequest"}, Tag<TaskStatusPubSubType>{"TaskStatus"},
+      Tag<HealthPubSubType>{"Health"}, Tag<EventPubSubType>{"Event"},
       Tag<ServiceCommandPubSubType>{"ServiceCommand"}, Tag<ServiceReplyPubSubType>{"ServiceReply"},
       Tag<WireTruthPubSubType>{"WireTruth"});
 }

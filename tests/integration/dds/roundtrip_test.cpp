@@ -66,7 +66,8 @@ class RoundTrip : public ::testing::Test {
         EXPECT_TRUE(known) << name << ": an echoed sample differs from every sample sent";
       }
     }
-    for (std::size_t i = 0; i < sent.size(); ++i) EXPECT_TRUE(seen[i]) << name << ": sample " << i << " never came back";
+    for (std::size_t i = 0; i < sent.size(); ++i)
+      EXPECT_TRUE(seen[i]) << name << ": sample " << i << " never came back";
   }
 
   std::unique_ptr<ChildProcess> peer_;

@@ -81,8 +81,8 @@ TEST(ServiceBase, HealthIsVisibleToStatusAndSignalsStopCleanly) {
                                       "\nftwire-probe:\n  rate_hz: 100\n");
   for (int sig : {SIGTERM, SIGINT}) {
     ChildProcess probe({binary("ftwire-probe"), "--config", path});
-    ChildProcess status(
-        {binary("ftwire"), "status", "--json", "--wait", "3", "--domain", std::to_string(domain::kServiceBase)});
+    ChildProcess status({binary("ftwire"), "status", "--json", "--wait", "3", "--domain",
+                         std::to_string(domain::kServiceBase)});
     ASSERT_EQ(status.wait(20s), 0) << status.stdout_text() << status.stderr_text();
     const auto table = nlohmann::json::parse(status.stdout_text());
     ASSERT_EQ(table.size(), 1u) << table.dump();
@@ -102,7 +102,8 @@ TEST(ServiceBase, HealthIsVisibleToStatusAndSignalsStopCleanly) {
 }
 
 TEST(ServiceBase, StatusWithNoServiceExitsOne) {
-  ChildProcess status({binary("ftwire"), "status", "--wait", "0.5", "--domain", std::to_string(domain::kServiceBase + 1)});
+  ChildProcess status(
+      {binary("ftwire"), "status", "--wait", "0.5", "--domain", std::to_string(domain::kServiceBase + 1)});
   EXPECT_EQ(status.wait(20s), 1);
   EXPECT_NE(status.stdout_text().find("no ftwire services"), std::string::npos);
 }

@@ -1,9 +1,10 @@
 /// Unit tests of common/config: every error names the file and the key.
+#include "ftwire/config/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "ftwire/config/config.hpp"
 #include "ftwire/test/child_process.hpp"
 
 namespace ftwire::config {
@@ -37,19 +38,25 @@ TEST(Config, ErrorsNameTheFileAndTheFullKey) {
   EXPECT_NE(what_of([&] { s.numbers("v", 3, {}); }).find("key 'sub.v': expected 3 numbers, got 2"),
             std::string::npos);
   EXPECT_NE(what_of([&] { s.number("r", 0, 0, 5); }).find("key 'sub.r': value 7"), std::string::npos);
-  EXPECT_NE(what_of([&] { s.allow_only({"n", "v", "r"}); }).find("key 'sub.typo': unknown key"), std::string::npos);
+  EXPECT_NE(what_of([&] {
+              s.allow_only({"n", "v", "r"});
+            }).find("key 'sub.typo': unknown key"),
+            std::string::npos);
   EXPECT_NE(what_of([&] { c.section("sub").section("n"); }).find("expected a mapping"), std::string::npos);
 }
 
 TEST(Config, MalformedAndMissingFiles) {
-  EXPECT_NE(what_of([] { Config::load_file("/nonexistent/x.yaml"); }).find("/nonexistent/x.yaml: file does not exist"),
+  EXPECT_NE(what_of([] {
+              Config::load_file("/nonexistent/x.yaml");
+            }).find("/nonexistent/x.yaml: file does not exist"),
             std::string::npos);
   const std::string path = test::temp_dir("config") + "/bad.yaml";
   std::ofstream(path) << "a: [1, 2\nb: 3\n";
   const auto msg = what_of([&] { Config::load_file(path); });
   EXPECT_NE(msg.find(path), std::string::npos);
   EXPECT_NE(msg.find("malformed YAML at line"), std::string::npos);
-  EXPECT_NE(what_of([] { Config::from_string("- 1\n- 2\n", "list.yaml"); }).find("not a mapping"), std::string::npos);
+  EXPECT_NE(what_of([] { Config::from_string("- 1\n- 2\n", "list.yaml"); }).find("not a mapping"),
+            std::string::npos);
   EXPECT_NE(what_of([] { Config::from_string("x: .nan\n", "n.yaml").number("x", 0, -1, 1); }).find("finite"),
             std::string::npos);
 }

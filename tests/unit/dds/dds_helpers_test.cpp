@@ -132,7 +132,8 @@ TEST(ParticipantConfig, RejectsBadFieldsWithOneLine) {
 TEST(PubSub, LatchedReachesALateJoinerButACommandIsNeverReplayed) {
   auto writer_side = make(test::domain::kDdsUnitLatched, "latched-writer");
   Publisher<wire_msgs::msg::WireParamsPubSubType> params(writer_side, topics::kParams, Role::kLatched);
-  Publisher<wire_msgs::msg::GripperCommandPubSubType> cmd(writer_side, topics::kGripperCommand, Role::kCommand);
+  Publisher<wire_msgs::msg::GripperCommandPubSubType> cmd(writer_side, topics::kGripperCommand,
+                                                          Role::kCommand);
   wire_msgs::msg::WireParams p1;
   p1.length(0.5);
   wire_msgs::msg::WireParams p2;
@@ -157,12 +158,12 @@ TEST(PubSub, LatchedReachesALateJoinerButACommandIsNeverReplayed) {
 TEST(PubSub, CallbackAndPollingModesAndBoundedQueue) {
   auto p = make(test::domain::kDdsUnit, "pubsub");
   std::atomic<int> calls{0};
-  Subscriber<wire_msgs::msg::WireStatePubSubType> cb(p, "rt/test/ws", Role::kReliable,
-                                                     [&](const wire_msgs::msg::WireState& m, const SampleMeta& meta) {
-                                                       EXPECT_GT(meta.source_stamp_ns, 0);
-                                                       EXPECT_GE(meta.receive_stamp_ns, meta.source_stamp_ns - 1000000);
-                                                       calls += static_cast<int>(m.seq() > 0);
-                                                     });
+  Subscriber<wire_msgs::msg::WireStatePubSubType> cb(
+      p, "rt/test/ws", Role::kReliable, [&](const wire_msgs::msg::WireState& m, const SampleMeta& meta) {
+        EXPECT_GT(meta.source_stamp_ns, 0);
+        EXPECT_GE(meta.receive_stamp_ns, meta.source_stamp_ns - 1000000);
+        calls += static_cast<int>(m.seq() > 0);
+      });
   Subscriber<wire_msgs::msg::WireStatePubSubType> poll(p, "rt/test/ws", Role::kReliable, {}, {}, 4);
   Publisher<wire_msgs::msg::WireStatePubSubType> out(p, "rt/test/ws", Role::kReliable);
   ASSERT_TRUE(out.wait_for_readers(2, 10s));
@@ -261,7 +262,7 @@ TEST(Health, PublishesRatesMemoryAndStateAndAFinalStoppingReport) {
   ASSERT_FALSE(all.empty());
   double max_rate = 0.0;
   for (const auto& m : all) max_rate = std::max(max_rate, m.rate_in());
-  EXPECT_GT(max_rate, 300.0);   // 100 msgs per 100 ms ≈ 1000/s
+  EXPECT_GT(max_rate, 300.0);  // 100 msgs per 100 ms ≈ 1000/s
   EXPECT_LT(max_rate, 3000.0);
   EXPECT_EQ(all.back().state(), static_cast<uint8_t>(HealthState::kStopping));
   EXPECT_EQ(all.back().last_error(), "boom");

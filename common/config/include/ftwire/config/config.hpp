@@ -42,7 +42,8 @@ class Config {
   /// A finite number in [lo, hi].
   double number(const std::string& key, double fallback, double lo, double hi) const;
   /// A list of exactly `n` finite numbers.
-  std::vector<double> numbers(const std::string& key, std::size_t n, const std::vector<double>& fallback) const;
+  std::vector<double> numbers(const std::string& key, std::size_t n,
+                              const std::vector<double>& fallback) const;
 
   /// Throws on any key of this section not in `allowed` (catches typos).
   void allow_only(const std::set<std::string>& allowed) const;

@@ -1,10 +1,11 @@
 #pragma once
 /// @file Conversions between Eigen types (ftwire::geometry) and ROS-layout messages.
-#include <array>
 #include <geometry_msgs/msg/Point.h>
 #include <geometry_msgs/msg/Pose.h>
 #include <geometry_msgs/msg/Vector3.h>
 #include <geometry_msgs/msg/Wrench.h>
+
+#include <array>
 
 #include "ftwire/geometry/types.hpp"
 

@@ -31,9 +31,9 @@ struct SecurityConfig {
 };
 
 struct ParticipantConfig {
-  int domain_id = 0;           ///< 0..232
-  std::string name = "ftwire"; ///< participant name, shown by discovery tools
-  std::string profiles_file;   ///< optional Fast DDS XML profiles file
+  int domain_id = 0;            ///< 0..232
+  std::string name = "ftwire";  ///< participant name, shown by discovery tools
+  std::string profiles_file;    ///< optional Fast DDS XML profiles file
   /// Optional discovery server "host:port[;host:port]" (same syntax as ROS_DISCOVERY_SERVER),
   /// for networks without multicast.
   std::string discovery_server;

@@ -16,9 +16,9 @@ enum class Role {
 };
 
 struct QosOptions {
-  double command_deadline_s = 1.0;   ///< kCommand: deadline between samples (s)
-  double liveliness_lease_s = 3.0;   ///< kHealth: liveliness lease (s)
-  int sensor_depth = 8;              ///< kSensorStream history depth
+  double command_deadline_s = 1.0;  ///< kCommand: deadline between samples (s)
+  double liveliness_lease_s = 3.0;  ///< kHealth: liveliness lease (s)
+  int sensor_depth = 8;             ///< kSensorStream history depth
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(Role role, const QosOptions& opt = {});

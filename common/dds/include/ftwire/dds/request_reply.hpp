@@ -26,11 +26,12 @@ class Requester {
   using Accept = std::function<bool(const Reply&)>;
 
   /// `client` must be unique on the domain (a random suffix is added).
-  Requester(std::shared_ptr<Participant> participant, std::string_view request_topic, std::string_view reply_topic,
-            std::string client, Role request_role = Role::kReliable)
+  Requester(std::shared_ptr<Participant> participant, std::string_view request_topic,
+            std::string_view reply_topic, std::string client, Role request_role = Role::kReliable)
       : client_(std::move(client) + "-" + std::to_string(std::random_device{}())),
         writer_(participant, request_topic, request_role),
-        reader_(participant, reply_topic, Role::kReliable, [this](const Reply& r, const SampleMeta&) { on_reply(r); }) {}
+        reader_(participant, reply_topic, Role::kReliable,
+                [this](const Reply& r, const SampleMeta&) { on_reply(r); }) {}
 
   /// Sends `request` (its request_id and client are set here) and waits for an accepted reply.
   /// Returns nothing on timeout. `observer`, if set, sees every reply to this request.

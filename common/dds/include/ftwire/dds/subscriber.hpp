@@ -25,8 +25,8 @@ namespace ftwire::dds {
 
 /// Metadata of a received sample.
 struct SampleMeta {
-  std::int64_t source_stamp_ns = 0;  ///< writer's source timestamp (ns since epoch)
-  std::int64_t receive_stamp_ns = 0; ///< local receive time (ns since epoch)
+  std::int64_t source_stamp_ns = 0;   ///< writer's source timestamp (ns since epoch)
+  std::int64_t receive_stamp_ns = 0;  ///< local receive time (ns since epoch)
 };
 
 template <class PST>
@@ -124,9 +124,9 @@ class Subscriber {
       if (!info.valid_data) continue;
       SampleMeta meta;
       meta.source_stamp_ns = info.source_timestamp.to_ns();
-      meta.receive_stamp_ns =
-          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-              .count();
+      meta.receive_stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
       if (callback_) callback_(msg, meta);
       {
         std::lock_guard lock(mutex_);

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Time stamps: nanoseconds since the Unix epoch, builtin_interfaces/Time on the wire.
 #include <builtin_interfaces/msg/Time.h>
+
 #include <cstdint>
 
 namespace ftwire::dds {

@@ -26,7 +26,7 @@ enum ExitCode : int { kExitOk = 0, kExitRuntime = 1, kExitConfig = 2, kExitMiddl
 struct Context {
   std::shared_ptr<dds::Participant> participant;
   dds::HealthPublisher* health = nullptr;
-  config::Config config;          ///< the service's own section (`<name>:` in the file)
+  config::Config config;  ///< the service's own section (`<name>:` in the file)
   const std::atomic<bool>* stop_requested = nullptr;
   bool stopping() const { return stop_requested->load(); }
 };

@@ -3,17 +3,17 @@
 /// ctest runs never talk to each other. Services and the demo default to other ids (0, 42).
 namespace ftwire::test::domain {
 
-inline constexpr int kDdsUnit = 101;          ///< tests/unit/dds (in-process)
-inline constexpr int kDdsUnitLatched = 102;   ///< tests/unit/dds latched/command QoS
-inline constexpr int kDdsUnitRequest = 103;   ///< tests/unit/dds request/reply
-inline constexpr int kRoundTrip = 110;        ///< tests/integration/dds every-message round trip
-inline constexpr int kServiceBase = 111;      ///< tests/integration/dds service base process
-inline constexpr int kSim = 120;              ///< tests/integration/sim
-inline constexpr int kSensing = 121;          ///< tests/integration/sensing
-inline constexpr int kShape = 122;            ///< tests/integration/shape
-inline constexpr int kIdentify = 123;         ///< tests/integration/identify
-inline constexpr int kArm = 124;              ///< tests/integration/arm
-inline constexpr int kPlan = 125;             ///< tests/integration/plan
-inline constexpr int kE2e = 130;              ///< tests/e2e
+inline constexpr int kDdsUnit = 101;         ///< tests/unit/dds (in-process)
+inline constexpr int kDdsUnitLatched = 102;  ///< tests/unit/dds latched/command QoS
+inline constexpr int kDdsUnitRequest = 103;  ///< tests/unit/dds request/reply
+inline constexpr int kRoundTrip = 110;       ///< tests/integration/dds every-message round trip
+inline constexpr int kServiceBase = 111;     ///< tests/integration/dds service base process
+inline constexpr int kSim = 120;             ///< tests/integration/sim
+inline constexpr int kSensing = 121;         ///< tests/integration/sensing
+inline constexpr int kShape = 122;           ///< tests/integration/shape
+inline constexpr int kIdentify = 123;        ///< tests/integration/identify
+inline constexpr int kArm = 124;             ///< tests/integration/arm
+inline constexpr int kPlan = 125;            ///< tests/integration/plan
+inline constexpr int kE2e = 130;             ///< tests/e2e
 
 }  // namespace ftwire::test::domain

@@ -1,0 +1,13 @@
+# Style gates for project code: clang-format (fast) and clang-tidy (checks in .clang-tidy).
+find_program(CLANG_FORMAT clang-format)
+find_program(CLANG_TIDY clang-tidy)
+find_program(GIT git)
+if(CLANG_FORMAT AND GIT)
+  add_test(NAME lint_clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check.sh format ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint_clang_format PROPERTIES LABELS lint TIMEOUT 120)
+endif()
+option(FTWIRE_LINT_TIDY "Run clang-tidy over every project translation unit as a test" ON)
+if(CLANG_TIDY AND GIT AND FTWIRE_LINT_TIDY)
+  add_test(NAME lint_clang_tidy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check.sh tidy ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint_clang_tidy PROPERTIES LABELS lint TIMEOUT 1500 RUN_SERIAL TRUE)
+endif()
