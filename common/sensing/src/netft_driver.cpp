@@ -28,22 +28,28 @@ std::int64_t system_ns() {
       .count();
 }
 
-std::string errno_line(const char* what) { return std::string("netft: ") + what + ": " + std::strerror(errno); }
+std::string errno_line(const char* what) {
+  return std::string("netft: ") + what + ": " + std::strerror(errno);
+}
 
 }  // namespace
 
 std::optional<std::string> NetFtConfig::validate() const {
   in_addr a{};
-  if (inet_pton(AF_INET, address.c_str(), &a) != 1) return "netft: address '" + address + "' is not an IPv4 address";
+  if (inet_pton(AF_INET, address.c_str(), &a) != 1)
+    return "netft: address '" + address + "' is not an IPv4 address";
   if (port == 0) return "netft: port must be > 0";
-  if (!std::isfinite(counts_per_force) || counts_per_force <= 0.0) return "netft: counts_per_force must be > 0";
-  if (!std::isfinite(counts_per_torque) || counts_per_torque <= 0.0) return "netft: counts_per_torque must be > 0";
+  if (!std::isfinite(counts_per_force) || counts_per_force <= 0.0)
+    return "netft: counts_per_force must be > 0";
+  if (!std::isfinite(counts_per_torque) || counts_per_torque <= 0.0)
+    return "netft: counts_per_torque must be > 0";
   if (!std::isfinite(stale_timeout_s) || stale_timeout_s <= 0.0) return "netft: stale_timeout_s must be > 0";
   return std::nullopt;
 }
 
 NetFtDriver::NetFtDriver(NetFtConfig config, Clock clock)
-    : config_(std::move(config)), clock_(clock ? std::move(clock) : Clock(system_ns)),
+    : config_(std::move(config)),
+      clock_(clock ? std::move(clock) : Clock(system_ns)),
       tracker_(config_.reorder_window) {}
 
 NetFtDriver::~NetFtDriver() { stop(); }
@@ -90,17 +96,20 @@ std::optional<std::string> NetFtDriver::send_command(rdt::Command cmd, std::uint
   const auto req = rdt::encode_request(cmd, count);
   const ssize_t n = ::send(fd_, req.data(), req.size(), MSG_NOSIGNAL);
   if (n != static_cast<ssize_t>(req.size())) return stats_.last_error = errno_line("send");
-  if (cmd == rdt::Command::kStartRealtime || cmd == rdt::Command::kStartBuffered) last_start_sent_ns_ = steady_ns();
+  if (cmd == rdt::Command::kStartRealtime || cmd == rdt::Command::kStartBuffered)
+    last_start_sent_ns_ = steady_ns();
   return std::nullopt;
 }
 
-void NetFtDriver::handle_datagram(const std::uint8_t* data, std::size_t size, std::vector<WrenchSample>& out) {
+void NetFtDriver::handle_datagram(const std::uint8_t* data, std::size_t size,
+                                  std::vector<WrenchSample>& out) {
   ++stats_.received;
   const auto records = rdt::decode_datagram({data, size});
   if (!records) {
     ++stats_.malformed;
     pending_flags_ |= kFlagMalformed;
-    stats_.last_error = "netft: malformed datagram of " + std::to_string(size) + " bytes (expected a multiple of 36)";
+    stats_.last_error =
+        "netft: malformed datagram of " + std::to_string(size) + " bytes (expected a multiple of 36)";
     return;
   }
   for (const auto& r : *records) {
@@ -142,13 +151,15 @@ void NetFtDriver::update_stale(std::int64_t now) {
     ++stats_.stale_events;
   }
   // The start request may have been lost (UDP) or the sensor rebooted: ask again, rate-limited.
-  if (now - last_start_sent_ns_ > timeout_ns) (void)send_command(rdt::Command::kStartRealtime, config_.sample_count);
+  if (now - last_start_sent_ns_ > timeout_ns)
+    (void)send_command(rdt::Command::kStartRealtime, config_.sample_count);
 }
 
 std::size_t NetFtDriver::poll(std::vector<WrenchSample>& out, std::chrono::milliseconds timeout) {
   if (fd_ < 0) return 0;
   const std::size_t before = out.size();
-  const std::int64_t deadline = steady_ns() + std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  const std::int64_t deadline =
+      steady_ns() + std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
   std::array<std::uint8_t, 2048> buf{};
   for (;;) {
     // Drain everything queued without blocking.

@@ -34,8 +34,8 @@ enum Flag : std::uint32_t {
 };
 
 /// Flags that make a sample unfit for estimation (everything but the informational ones).
-inline constexpr std::uint32_t kInvalidMask = kFlagNonFinite | kFlagSaturated | kFlagSpike | kFlagStale |
-                                              kFlagDeviceStatus | kFlagNoOrientation;
+inline constexpr std::uint32_t kInvalidMask =
+    kFlagNonFinite | kFlagSaturated | kFlagSpike | kFlagStale | kFlagDeviceStatus | kFlagNoOrientation;
 
 /// True when no flag of kInvalidMask is set.
 inline constexpr bool is_valid(std::uint32_t flags) { return (flags & kInvalidMask) == 0; }

@@ -19,18 +19,18 @@ namespace ftwire::sensing {
 
 /// Counters and state of a driver since start().
 struct DriverStats {
-  bool running = false;            ///< between a successful start() and stop()
-  bool stale = false;              ///< no sample for longer than the staleness timeout
-  std::uint64_t received = 0;      ///< datagrams / messages received (valid or not)
-  std::uint64_t published = 0;     ///< samples returned by poll()
-  std::uint64_t lost = 0;          ///< samples missing from sequence gaps
-  std::uint64_t reordered = 0;     ///< samples older than the last published one (dropped)
-  std::uint64_t duplicates = 0;    ///< samples with the last published sequence (dropped)
-  std::uint64_t malformed = 0;     ///< datagrams of the wrong size / unparseable (dropped)
-  std::uint64_t resyncs = 0;       ///< sequence restarts accepted (device reboot, wrap-around)
-  std::uint64_t stale_events = 0;  ///< transitions into the stale state
-  std::int64_t last_sample_ns = 0; ///< stamp of the last published sample, ns (0 = none)
-  std::string last_error;          ///< last socket / protocol error, one line ("" = none)
+  bool running = false;             ///< between a successful start() and stop()
+  bool stale = false;               ///< no sample for longer than the staleness timeout
+  std::uint64_t received = 0;       ///< datagrams / messages received (valid or not)
+  std::uint64_t published = 0;      ///< samples returned by poll()
+  std::uint64_t lost = 0;           ///< samples missing from sequence gaps
+  std::uint64_t reordered = 0;      ///< samples older than the last published one (dropped)
+  std::uint64_t duplicates = 0;     ///< samples with the last published sequence (dropped)
+  std::uint64_t malformed = 0;      ///< datagrams of the wrong size / unparseable (dropped)
+  std::uint64_t resyncs = 0;        ///< sequence restarts accepted (device reboot, wrap-around)
+  std::uint64_t stale_events = 0;   ///< transitions into the stale state
+  std::int64_t last_sample_ns = 0;  ///< stamp of the last published sample, ns (0 = none)
+  std::string last_error;           ///< last socket / protocol error, one line ("" = none)
 };
 
 /// Called once per sample, in order.

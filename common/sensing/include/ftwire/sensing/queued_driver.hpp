@@ -15,8 +15,8 @@ namespace ftwire::sensing {
 
 struct QueuedDriverConfig {
   std::string name = "sim";
-  double stale_timeout_s = 0.1;       ///< no push for this long → stats().stale, s
-  std::size_t max_queue = 4096;       ///< oldest samples are dropped (and counted lost) beyond it
+  double stale_timeout_s = 0.1;  ///< no push for this long → stats().stale, s
+  std::size_t max_queue = 4096;  ///< oldest samples are dropped (and counted lost) beyond it
   std::uint32_t reorder_window = 1000;
 };
 

@@ -22,10 +22,10 @@ inline constexpr std::size_t kRecordSize = 36;
 
 /// RDT commands.
 enum class Command : std::uint16_t {
-  kStop = 0x0000,               ///< stop streaming
-  kStartRealtime = 0x0002,      ///< start high-speed real-time streaming
-  kStartBuffered = 0x0003,      ///< start high-speed buffered streaming
-  kStartMultiUnit = 0x0004,     ///< start multi-unit streaming
+  kStop = 0x0000,            ///< stop streaming
+  kStartRealtime = 0x0002,   ///< start high-speed real-time streaming
+  kStartBuffered = 0x0003,   ///< start high-speed buffered streaming
+  kStartMultiUnit = 0x0004,  ///< start multi-unit streaming
   kResetThresholdLatch = 0x0041,
   kSetSoftwareBias = 0x0042,
 };

@@ -40,8 +40,8 @@ struct ProcessedSample {
   Vec6 wrench = Vec6::Zero();
   /// The input (τ, f) in the SENSOR frame as received, N·m and N (for logging and replay).
   Vec6 raw = Vec6::Zero();
-  std::uint32_t flags = 0;           ///< flag bitmask (flags.hpp), OR of all stages
-  std::uint8_t saturated_axes = 0;   ///< bit i set: raw axis i (τx,τy,τz,fx,fy,fz) saturated
+  std::uint32_t flags = 0;          ///< flag bitmask (flags.hpp), OR of all stages
+  std::uint8_t saturated_axes = 0;  ///< bit i set: raw axis i (τx,τy,τz,fx,fy,fz) saturated
 };
 
 }  // namespace ftwire::sensing

@@ -1,0 +1,88 @@
+#pragma once
+/// @file Collision detection (thesis §4.2.5): a collision shows as a large change of the wire
+/// wrench in a short time that the arm's motion does not explain.
+///
+/// Rule (all in normalised units â = (τ / torque_scale, f / force_scale), by default
+/// torque_scale = c2/L, force_scale = c2/L², the A-space metric of rod/metric.hpp):
+///   reference r = the oldest accepted sample with t − t_r ≤ window_s,
+///   jump      Δ = â(t) − â(r),
+///   explained Δ_pred = Σ predicted δâ over (t_r, t]  (MotionHint::predicted_delta, J⁻¹ δb),
+///   unexplained e = Δ − Δ_pred;
+///   threshold θ = threshold                 if a prediction was given or the arm is still,
+///               = threshold_moving          if the arm moves and no prediction was given;
+///   event when |e| > θ while armed. After an event the detector disarms and re-arms once
+///   |e| < rearm_fraction·θ and at least holdoff_s has passed (one collision → one event).
+/// Samples with a flag of ignore_flags are skipped (default: non-finite, spike, stale, no
+/// orientation), so an isolated spike never raises a collision; a genuine step passes the
+/// spike test after about spike_window/2 samples, which bounds the detection delay.
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+
+#include "ftwire/sensing/flags.hpp"
+#include "ftwire/sensing/types.hpp"
+
+namespace ftwire::sensing {
+
+struct CollisionConfig {
+  double torque_scale_nm = 0.055 / 0.82;         ///< N·m per normalised unit (c2/L)
+  double force_scale_n = 0.055 / (0.82 * 0.82);  ///< N per normalised unit (c2/L²)
+  double window_s = 0.05;                        ///< span of the jump test, s
+  double threshold = 1.0;                        ///< |e| threshold, normalised (arm still / predicted)
+  double threshold_moving = 3.0;                 ///< arm moving without a prediction, normalised
+  double rearm_fraction = 0.5;                   ///< re-arm below this fraction of θ (0, 1]
+  double holdoff_s = 0.5;                        ///< minimum time between two events, s
+  std::uint32_t ignore_flags = kFlagNonFinite | kFlagSpike | kFlagStale | kFlagNoOrientation;
+
+  /// Scales from the wire's bending stiffness c2 (N·m²) and length L (m).
+  static CollisionConfig for_wire(double c2, double L);
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// What the arm did between the previous sample and this one.
+struct MotionHint {
+  bool arm_moving = false;
+  /// Wrench change (τ, f), N·m and N, wire frame, that the arm's motion since the previous
+  /// sample explains (δa = J(a)⁻¹ δb). Unset: no prediction.
+  std::optional<Vec6> predicted_delta;
+};
+
+struct CollisionEvent {
+  std::int64_t stamp_ns = 0;            ///< sample that crossed the threshold, ns
+  std::int64_t reference_stamp_ns = 0;  ///< reference sample of the jump, ns
+  Vec6 wrench_jump = Vec6::Zero();      ///< unexplained jump e in N·m, N (wire frame)
+  Vec6 measured_jump = Vec6::Zero();    ///< measured jump Δ in N·m, N (wire frame)
+  double magnitude = 0.0;               ///< |e| normalised
+  double threshold = 0.0;               ///< θ that was used, normalised
+};
+
+class CollisionDetector {
+ public:
+  explicit CollisionDetector(const CollisionConfig& config = {});  ///< throws std::invalid_argument
+
+  /// Feeds one processed sample (wire frame). Returns an event when the rule fires.
+  std::optional<CollisionEvent> update(const ProcessedSample& s, const MotionHint& hint = {});
+  /// Latest unexplained jump magnitude |e| (normalised), for tuning/plots.
+  [[nodiscard]] double last_magnitude() const { return last_magnitude_; }
+  void reset();
+
+ private:
+  struct Entry {
+    std::int64_t t;
+    Vec6 a_hat;     ///< normalised wrench
+    Vec6 pred_hat;  ///< cumulative normalised prediction
+  };
+  [[nodiscard]] Vec6 normalise(const Vec6& w) const;
+  [[nodiscard]] Vec6 denormalise(const Vec6& w) const;
+
+  CollisionConfig config_;
+  std::deque<Entry> history_;
+  Vec6 cumulative_pred_ = Vec6::Zero();
+  bool armed_ = true;
+  std::int64_t last_event_ns_ = 0;
+  bool had_event_ = false;
+  double last_magnitude_ = 0.0;
+};
+
+}  // namespace ftwire::sensing

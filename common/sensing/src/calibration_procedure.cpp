@@ -1,0 +1,137 @@
+#include "ftwire/sensing/calibration_procedure.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace ftwire::sensing {
+
+PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& records,
+                                        const ModelWrenchFn& fit, const PairBuildOptions& options) {
+  PairBuildResult r;
+  std::optional<Vec6> previous;
+  auto reject = [&](const CalibrationRecord& rec, const std::string& why) {
+    ++r.rejected;
+    if (r.reasons.size() < options.max_reasons)
+      r.reasons.push_back("record " + std::to_string(rec.index) + ": " + why);
+  };
+  for (const auto& rec : records) {
+    if (!rec.raw.allFinite()) {
+      reject(rec, "non-finite raw wrench");
+      continue;
+    }
+    // Motion capture loses markers: drop non-finite ones, require enough of the rest.
+    std::vector<Vec3> markers;
+    markers.reserve(rec.markers.size());
+    for (const auto& m : rec.markers)
+      if (m.allFinite()) markers.push_back(m);
+    if (markers.size() < options.min_markers) {
+      reject(rec,
+             std::to_string(markers.size()) + " finite markers, need " + std::to_string(options.min_markers));
+      continue;
+    }
+    std::optional<Vec6> seed;
+    if (options.seed == PairBuildOptions::Seed::kRaw) seed = rec.raw;
+    if (options.seed == PairBuildOptions::Seed::kPrevious) seed = previous;
+    const ModelFit f = fit(markers, seed);
+    if (!f.ok) {
+      reject(rec, "shape fit failed: " + f.error);
+      continue;
+    }
+    if (!f.a.allFinite() || !(f.rms_m <= options.max_fit_rms_m)) {
+      reject(rec, "shape fit RMS " + std::to_string(f.rms_m * 1000.0) + " mm above " +
+                      std::to_string(options.max_fit_rms_m * 1000.0) + " mm");
+      continue;
+    }
+    previous = f.a;
+    r.pairs.push_back({rec.raw, f.a});
+  }
+  return r;
+}
+
+namespace {
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    out.push_back(cell);
+  }
+  return out;
+}
+}  // namespace
+
+std::optional<std::string> read_calibration_csv(const std::string& path,
+                                                std::vector<CalibrationRecord>& out) {
+  std::ifstream f(path);
+  if (!f) return "calibration csv: cannot read '" + path + "'";
+  std::string line;
+  if (!std::getline(f, line)) return "calibration csv '" + path + "': empty file";
+  const auto header = split(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  static const char* kWrench[] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
+  std::array<std::size_t, 6> wcol{};
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto it = col.find(kWrench[i]);
+    if (it == col.end()) return "calibration csv '" + path + "': missing column '" + kWrench[i] + "'";
+    wcol[i] = it->second;
+  }
+  std::vector<std::array<std::size_t, 3>> mcol;
+  for (int k = 0;; ++k) {
+    // (built with += : GCC 12 -O3 gives a false -Wrestrict on "literal" + std::string)
+    std::string name = "m";
+    name += std::to_string(k);
+    name += "_x";
+    const auto x = col.find(name);
+    name.back() = 'y';
+    const auto y = col.find(name);
+    name.back() = 'z';
+    const auto z = col.find(name);
+    if (x == col.end() || y == col.end() || z == col.end()) break;
+    mcol.push_back({x->second, y->second, z->second});
+  }
+  if (mcol.empty()) return "calibration csv '" + path + "': no marker columns m0_x, m0_y, m0_z ...";
+  const auto sample_col = col.find("sample");
+  std::vector<CalibrationRecord> records;
+  std::size_t lineno = 1;
+  auto number = [&](const std::vector<std::string>& cells, std::size_t c,
+                    double& v) -> std::optional<std::string> {
+    if (c >= cells.size())
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": missing column '" +
+             header[c] + "'";
+    const std::string& s = cells[c];
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc() || res.ptr != s.data() + s.size())
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": column '" + header[c] +
+             "' is not a number ('" + s + "')";
+    return std::nullopt;
+  };
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split(line);
+    CalibrationRecord rec;
+    rec.index = static_cast<std::int64_t>(records.size());
+    for (std::size_t i = 0; i < 6; ++i)
+      if (auto e = number(cells, wcol[i], rec.raw(static_cast<int>(i)))) return e;
+    for (const auto& mc : mcol) {
+      Vec3 m;
+      for (std::size_t d = 0; d < 3; ++d)
+        if (auto e = number(cells, mc[d], m(static_cast<int>(d)))) return e;
+      rec.markers.push_back(m);
+    }
+    if (sample_col != col.end()) {
+      double idx = 0;
+      if (auto e = number(cells, sample_col->second, idx)) return e;
+      rec.index = static_cast<std::int64_t>(idx);
+    }
+    records.push_back(std::move(rec));
+  }
+  out = std::move(records);
+  return std::nullopt;
+}
+
+}  // namespace ftwire::sensing

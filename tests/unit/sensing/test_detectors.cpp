@@ -1,0 +1,208 @@
+// Collision detector and model monitor.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ftwire/geometry/se3.hpp"
+#include "ftwire/sensing/collision_detector.hpp"
+#include "ftwire/sensing/model_monitor.hpp"
+
+namespace ftwire::sensing {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+ProcessedSample ps(std::int64_t t, const Vec6& w, std::uint32_t flags = 0) {
+  ProcessedSample s;
+  s.stamp_ns = t;
+  s.wrench = w;
+  s.flags = flags;
+  return s;
+}
+
+// Nitinol 2 mm, L = 0.82 m: torque unit c2/L ≈ 0.067 N·m, force unit c2/L² ≈ 0.082 N.
+CollisionConfig nitinol() { return CollisionConfig::for_wire(0.055, 0.82); }
+
+struct Stream {
+  std::mt19937 rng{17};
+  std::normal_distribution<double> noise{0.0, 0.002};  // N·m / N, filtered sensor noise
+  Vec6 base = (Vec6() << 0.01, -0.02, 0.005, 0.3, 0.1, -0.05).finished();
+  Vec6 at(const Vec6& extra) {
+    Vec6 w = base + extra;
+    for (int i = 0; i < 6; ++i) w(i) += noise(rng);
+    return w;
+  }
+};
+
+TEST(CollisionDetector, StepDetectedOnceWithJump) {
+  CollisionDetector d(nitinol());
+  Stream st;
+  const Vec6 step = (Vec6() << 0.0, 0.0, 0.0, 0.0, 0.25, 0.0).finished();  // 0.25 N ≈ 3 units
+  int events = 0;
+  std::optional<CollisionEvent> first;
+  for (int k = 0; k < 1000; ++k) {  // 100 Hz, 10 s, step at t = 5 s
+    const std::int64_t t = k * 10 * kMs;
+    auto e = d.update(ps(t, st.at(k >= 500 ? step : Vec6::Zero())));
+    if (e) {
+      ++events;
+      if (!first) first = e;
+    }
+  }
+  ASSERT_EQ(events, 1);
+  EXPECT_EQ(first->stamp_ns, 500 * 10 * kMs);  // first sample after the step: no delay
+  EXPECT_LE(first->stamp_ns - first->reference_stamp_ns, 50 * kMs);
+  EXPECT_NEAR(first->wrench_jump(4), 0.25, 0.02);
+  EXPECT_NEAR(first->measured_jump(4), 0.25, 0.02);
+  EXPECT_GT(first->magnitude, first->threshold);
+}
+
+TEST(CollisionDetector, NoFalseAlarmOnNoiseAndSlowDrift) {
+  CollisionDetector d(nitinol());
+  Stream st;
+  for (int k = 0; k < 60000; ++k) {  // 1 kHz, 60 s, slow drift 0.05 N/s
+    const Vec6 drift = Vec6::Constant(0.05 * k * 1e-3);
+    EXPECT_FALSE(d.update(ps(k * kMs, st.at(drift)))) << k;
+  }
+}
+
+TEST(CollisionDetector, ArmMotionExplainedByPredictionOrLargerThreshold) {
+  Stream st;
+  // Fast arm motion: the wrench ramps by 0.2 N (≈ 2.4 units) within 50 ms.
+  const Vec6 rate = (Vec6() << 0.0, 0.0, 0.0, 4.0, 0.0, 0.0).finished();  // N/s
+  {
+    CollisionDetector d(nitinol());
+    int events = 0;
+    for (int k = 0; k < 100; ++k) events += d.update(ps(k * 10 * kMs, st.at(rate * k * 0.01))) ? 1 : 0;
+    EXPECT_GE(events, 1);  // unexplained: detected
+  }
+  {
+    CollisionDetector d(nitinol());
+    for (int k = 0; k < 100; ++k) {
+      MotionHint h;
+      h.arm_moving = true;
+      h.predicted_delta = rate * 0.01;  // J⁻¹ δb per sample
+      EXPECT_FALSE(d.update(ps(k * 10 * kMs, st.at(rate * k * 0.01)), h)) << k;
+    }
+  }
+  {
+    CollisionDetector d(nitinol());
+    MotionHint h;
+    h.arm_moving = true;  // no model prediction: the larger threshold applies
+    for (int k = 0; k < 100; ++k) EXPECT_FALSE(d.update(ps(k * 10 * kMs, st.at(rate * k * 0.01)), h)) << k;
+  }
+  {
+    // A collision during explained motion is still seen.
+    CollisionDetector d(nitinol());
+    int events = 0;
+    for (int k = 0; k < 100; ++k) {
+      MotionHint h;
+      h.arm_moving = true;
+      h.predicted_delta = rate * 0.01;
+      const Vec6 hit = k >= 60 ? (Vec6() << 0, 0, 0.3, 0, 0, 0).finished() : Vec6::Zero();  // 4.5 units
+      events += d.update(ps(k * 10 * kMs, st.at(rate * k * 0.01 + hit)), h) ? 1 : 0;
+    }
+    EXPECT_EQ(events, 1);
+  }
+}
+
+TEST(CollisionDetector, IgnoresFlaggedSamples) {
+  CollisionDetector d(nitinol());
+  Stream st;
+  for (int k = 0; k < 100; ++k) {
+    Vec6 w = st.at(Vec6::Zero());
+    std::uint32_t flags = 0;
+    if (k % 10 == 5) {
+      w(3) += 5.0;
+      flags = kFlagSpike;
+    }
+    if (k % 10 == 7) {
+      w(0) = std::nan("");
+      flags = kFlagNonFinite;
+    }
+    EXPECT_FALSE(d.update(ps(k * 10 * kMs, w, flags))) << k;
+  }
+}
+
+TEST(CollisionDetector, RearmsAfterHoldoff) {
+  CollisionConfig c = nitinol();
+  c.holdoff_s = 0.5;
+  CollisionDetector d(c);
+  Stream st;
+  int events = 0;
+  Vec6 extra = Vec6::Zero();
+  for (int k = 0; k < 300; ++k) {  // 100 Hz; steps at 0.5 s, 0.7 s (in hold-off) and 2.0 s
+    if (k == 50 || k == 70 || k == 200) extra(5) += 0.3;
+    events += d.update(ps(k * 10 * kMs, st.at(extra))) ? 1 : 0;
+  }
+  EXPECT_EQ(events, 2);
+  EXPECT_THROW(CollisionDetector(CollisionConfig::for_wire(0.0, 1.0)), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- model monitor
+Pose offset_pose(double trans_m, double rot_rad) {
+  return geometry::make_pose(geometry::exp_so3(Vec3(0, 0, rot_rad)), Vec3(0.5 + trans_m, 0.1, 0.0));
+}
+
+TEST(ModelMonitor, SustainedResidualRaisesOnceAndClears) {
+  ModelMonitorConfig c;
+  c.translation_threshold_m = 0.02;
+  c.rotation_threshold_rad = 0.1;
+  c.sustain_s = 1.0;
+  c.clear_s = 0.5;
+  ModelMonitor m(c);
+  const Pose measured = offset_pose(0.0, 0.0);
+  int raised = 0, cleared = 0;
+  std::int64_t t = 0;
+  auto run = [&](double seconds, const Pose& predicted) {
+    for (int k = 0; k < static_cast<int>(seconds * 100); ++k, t += 10 * kMs) {
+      const auto r = m.update(t, predicted, measured);
+      EXPECT_TRUE(r.valid);
+      raised += r.raised;
+      cleared += r.cleared;
+    }
+  };
+  run(1.0, offset_pose(0.005, 0.01));  // small residual
+  EXPECT_FALSE(m.alarm());
+  const auto r = m.update(t, offset_pose(0.03, 0.0), measured);
+  EXPECT_NEAR(r.translation_m, 0.03, 1e-12);
+  EXPECT_NEAR(r.rotation_rad, 0.0, 1e-12);
+  EXPECT_TRUE(r.above);
+  run(0.8, offset_pose(0.03, 0.0));  // above for 0.8 s: not yet
+  EXPECT_FALSE(m.alarm());
+  run(0.5, offset_pose(0.0, 0.15));  // rotation above: the timer continues → alarm at 1 s
+  EXPECT_TRUE(m.alarm());
+  EXPECT_EQ(raised, 1);
+  run(2.0, offset_pose(0.03, 0.0));
+  EXPECT_EQ(raised, 1);  // one event per episode
+  run(0.3, offset_pose(0.001, 0.0));
+  EXPECT_TRUE(m.alarm());  // below for 0.3 s < clear_s
+  run(0.5, offset_pose(0.001, 0.0));
+  EXPECT_FALSE(m.alarm());
+  EXPECT_EQ(cleared, 1);
+}
+
+TEST(ModelMonitor, InterruptionsRestartTheTimer) {
+  ModelMonitor m;  // sustain 1 s, max_gap 0.5 s
+  const Pose measured = offset_pose(0.0, 0.0);
+  std::int64_t t = 0;
+  for (int k = 0; k < 300; ++k, t += 10 * kMs) {
+    // Above for 0.9 s, one sample below, repeat: never sustained.
+    const bool dip = (k % 91) == 90;
+    m.update(t, offset_pose(dip ? 0.0 : 0.05, 0.0), measured);
+    EXPECT_FALSE(m.alarm()) << k;
+  }
+  m.reset();
+  t = 0;
+  m.update(t, offset_pose(0.05, 0.0), measured);
+  t += 600 * kMs;  // gap longer than max_gap_s
+  m.update(t, offset_pose(0.05, 0.0), measured);
+  t += 500 * kMs;
+  EXPECT_FALSE(m.update(t, offset_pose(0.05, 0.0), measured).alarm);  // only 0.5 s since the gap
+  Pose bad = measured;
+  bad.translation().x() = std::nan("");
+  EXPECT_FALSE(m.update(t, bad, measured).valid);
+  EXPECT_THROW(ModelMonitor(ModelMonitorConfig{0.0, 0.02, 1, 1, 0.8, 0.5}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ftwire::sensing
