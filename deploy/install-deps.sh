@@ -11,6 +11,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # numerics, solvers, planning, collision
   libeigen3-dev libsundials-dev libompl-dev libfcl-dev libccd-dev
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
   # learned models
   libtorch-dev
   # tests and benchmarks

@@ -70,7 +70,9 @@ int run_service(Service& service, int argc, char** argv) {
   try {
     const config::Config root =
         config_file.empty() ? config::Config() : config::Config::load_file(config_file);
-    root.allow_only({"dds", name});
+    // One file may configure every service; any other top-level key is a typo.
+    root.allow_only({"dds", "ftwire-sim", "ftwire-sensing", "ftwire-shape", "ftwire-identify", "ftwire-plan",
+                     "ftwire-arm", "ftwire-probe", name});
     pc = participant_config(root.section("dds"), name);
     if (domain >= 0) pc.domain_id = domain;
     if (!discovery.empty()) pc.discovery_server = discovery;

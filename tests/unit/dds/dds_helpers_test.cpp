@@ -270,3 +270,32 @@ TEST(Health, PublishesRatesMemoryAndStateAndAFinalStoppingReport) {
 
 }  // namespace
 }  // namespace ftwire::dds
+
+namespace ftwire::dds {
+namespace {
+TEST(Profiles, ShippedXmlProfilesLoadAndCarryTraffic) {
+  for (const char* file : {"/deploy/dds/profiles.xml", "/deploy/dds/profiles-udp-only.xml"}) {
+    ParticipantConfig pc;
+    pc.domain_id = test::domain::kDdsUnit;
+    pc.name = "profiles";
+    pc.profiles_file = std::string(FTWIRE_SOURCE_DIR) + file;
+    std::string error;
+    auto p = Participant::create(pc, &error);
+    ASSERT_TRUE(p) << file << ": " << error;
+    Subscriber<wire_msgs::msg::WireStatePubSubType> in(p, std::string("rt/test/profiles") + file, Role::kReliable);
+    Publisher<wire_msgs::msg::WireStatePubSubType> out(p, std::string("rt/test/profiles") + file, Role::kReliable);
+    ASSERT_TRUE(out.wait_for_readers(1, 10s)) << file;
+    wire_msgs::msg::WireState m;
+    m.seq(42);
+    ASSERT_TRUE(out.publish(m));
+    ASSERT_TRUE(in.wait_for_count(1, 10s)) << file;
+    EXPECT_EQ(in.latest()->seq(), 42u);
+  }
+  ParticipantConfig bad;
+  bad.profiles_file = "/nonexistent.xml";
+  std::string error;
+  EXPECT_EQ(Participant::create(bad, &error), nullptr);
+  EXPECT_NE(error.find("/nonexistent.xml"), std::string::npos);
+}
+}  // namespace
+}  // namespace ftwire::dds

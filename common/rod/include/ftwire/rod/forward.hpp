@@ -16,29 +16,37 @@ enum class Integrator {
 };
 
 struct ForwardOptions {
-  int points = 100;          ///< number m of output centreline points, t_k = k·L/(m−1)
-  bool jacobian = true;      ///< integrate M, J and return J(L)
-  bool stability = true;     ///< det J sign test on (0, L] (implies jacobian)
-  bool frames = false;       ///< return the rotation q(t_k) at each point
+  int points = 100;               ///< number m of output centreline points, t_k = k·L/(m−1)
+  bool jacobian = true;           ///< integrate M, J and return J(L)
+  bool stability = true;          ///< det J sign test on (0, L] (implies jacobian)
+  bool frames = false;            ///< return the rotation q(t_k) at each point
   bool self_intersection = true;  ///< check non-adjacent parts closer than 2·radius
+  bool point_jacobians = false;   ///< return ∂p(t_k)/∂a at each output point (implies jacobian)
   Integrator integrator = Integrator::kLieRk4;
-  int steps = 0;             ///< fixed-step count for kLieRk4; 0 = documented default
-  double rtol = 1e-8;        ///< CVODE relative tolerance
-  double atol = 1e-10;       ///< CVODE absolute tolerance
+  int steps = 0;        ///< fixed-step count for kLieRk4 (and the CVODE output grid);
+                        ///< 0 = default_steps() (stability.hpp), never fewer than points − 1
+  double rtol = 1e-8;   ///< CVODE relative tolerance
+  double atol = 1e-10;  ///< CVODE absolute tolerance
 };
 
 struct ForwardResult {
-  bool ok = false;                  ///< false: see error (bad input or integrator failure)
+  bool ok = false;  ///< false: see error (bad input or integrator failure)
   std::string error;
-  std::vector<Vec3> points;         ///< centreline in the base wire frame, m
-  std::vector<Mat3> frames;         ///< R(t_k) base→body rotation (if requested)
-  Pose tip = Pose::Identity();      ///< q(L) = b, second gripper's wire frame in base frame
-  Mat6 jacobian = Mat6::Zero();     ///< J(L): δb (ω, v) ≈ J δa, right/body twist of q(L)
-  std::vector<double> det_t;        ///< arc lengths of the det J profile, m
-  std::vector<double> det;          ///< dimensionless det J at det_t
-  double min_singular = 0.0;        ///< smallest singular value of dimensionless J(L)
-  bool stable = false;              ///< det J(t) ≠ 0 on (0, L]
-  bool singular = false;            ///< a in the singular set (a2, a3, a5, a6 ≈ 0)
+  std::vector<Vec3> points;      ///< centreline in the base wire frame, m
+  std::vector<Mat3> frames;      ///< R(t_k) base→body rotation (if requested)
+  Pose tip = Pose::Identity();   ///< q(L) = b, second gripper's wire frame in base frame
+  Mat6 jacobian = Mat6::Zero();  ///< J(L): δb (ω, v) ≈ J δa, right/body twist of q(L)
+  /// ∂p(t_k)/∂a (m per N·m, m per N) in the base frame, if options.point_jacobians.
+  std::vector<Eigen::Matrix<double, 3, 6>> point_jacobians;
+  Vec6 tip_wrench = Vec6::Zero();        ///< μ(L) in the tip body frame: wrench of the wire's (virtual)
+                                         ///< distal part; −μ(L) is what the wire exerts on gripper 2
+  std::vector<double> conjugate_points;  ///< refined zeros of det J on (0, L], m (if stability)
+  std::vector<double> det_t;             ///< arc lengths of the det J profile, m
+  std::vector<double> det;               ///< dimensionless det J at det_t
+  double min_singular = 0.0;             ///< smallest singular value of dimensionless J(L)
+  bool stable = false;                   ///< det J(t) ≠ 0 on (0, L] (false if not tested)
+  int steps = 0;                         ///< integration steps used (fixed-step grid)
+  bool singular = false;                 ///< a in the singular set (a2, a3, a5, a6 ≈ 0)
   bool self_intersecting = false;
 };
 

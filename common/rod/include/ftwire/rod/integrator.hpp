@@ -15,12 +15,12 @@ namespace ftwire::rod {
 
 /// Full state of the rod at arc length t.
 struct RodState {
-  double t = 0.0;               ///< arc length, m
-  Mat3 R = Mat3::Identity();    ///< rotation of the body frame at t in the base frame
-  Vec3 p = Vec3::Zero();        ///< centreline point at t in the base frame, m
-  Vec6 mu = Vec6::Zero();       ///< μ(t) body-frame wrench (N·m, N)
-  Mat6 M = Mat6::Identity();    ///< ∂μ(t)/∂a
-  Mat6 J = Mat6::Zero();        ///< J(t): body twist of q(t) per δa (rad, m per N·m or N)
+  double t = 0.0;             ///< arc length, m
+  Mat3 R = Mat3::Identity();  ///< rotation of the body frame at t in the base frame
+  Vec3 p = Vec3::Zero();      ///< centreline point at t in the base frame, m
+  Vec6 mu = Vec6::Zero();     ///< μ(t) body-frame wrench (N·m, N)
+  Mat6 M = Mat6::Identity();  ///< ∂μ(t)/∂a
+  Mat6 J = Mat6::Zero();      ///< J(t): body twist of q(t) per δa (rad, m per N·m or N)
 
   /// Initial state q = I, μ = a, M = I, J = 0.
   static RodState initial(const Vec6& a) {

@@ -18,7 +18,7 @@ struct ShootResult {
   Vec6 a = Vec6::Zero();
   double residual = 0.0;  ///< final ‖log(b⁻¹ q(L))‖ (rotation rad, translation/L)
   int iterations = 0;
-  bool stable = false;    ///< stability of the solution
+  bool stable = false;  ///< stability of the solution
 };
 
 ShootResult shoot(const WireParams& p, const Pose& b, const Vec6& seed, const ShootOptions& opt = {});

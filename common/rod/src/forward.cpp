@@ -1,0 +1,280 @@
+#include "ftwire/rod/forward.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "ftwire/rod/cvode_integrator.hpp"
+#include "ftwire/rod/integrator.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/rod/self_intersection.hpp"
+#include "ftwire/rod/stability.hpp"
+
+namespace ftwire::rod {
+
+namespace {
+
+/// Singular set tolerance on the dimensionless |(â2, â3, â5, â6)|.
+constexpr double kSingularTolerance = 1e-9;
+
+/// Fixed-step Lie-group RK4: advance by h; `partial` restarts from a stored state.
+struct LieStepper {
+  RodCoefficients rc;
+  bool variational = true;
+  bool advance(RodState& s, double h) {
+    lie_rk4_step(rc, h, s, variational);
+    return true;
+  }
+  RodState partial(const RodState& s0, double d) {
+    RodState s = s0;
+    lie_rk4_step(rc, d, s, true);
+    return s;
+  }
+};
+
+/// CVODE: one continuous adaptive run through the output grid; partial steps (root
+/// refinement) restart a fresh run from the stored state.
+struct CvodeStepper {
+  const WireParams* p = nullptr;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  bool variational = true;
+  std::unique_ptr<CvodeIntegrator> run;
+  std::string error;
+  void start(const RodState& s0) { run = std::make_unique<CvodeIntegrator>(*p, s0, variational, rtol, atol); }
+  bool advance(RodState& s, double h) {
+    if (!run->advance_to(s.t + h, s)) {
+      error = run->error();
+      return false;
+    }
+    return true;
+  }
+  RodState partial(const RodState& s0, double d) {
+    CvodeIntegrator tmp(*p, s0, true, rtol, atol);
+    RodState s = s0;
+    if (!tmp.advance_to(s0.t + d, s)) s.J.setConstant(std::nan(""));
+    return s;
+  }
+};
+
+double det_hat(const WireParams& p, const Mat6& J) { return dimensionless_jacobian(p, J).determinant(); }
+
+/// Hadamard ratio |det A| / Π‖A_j‖ ∈ [0, 1]: scale-free measure of how close A is to singular.
+double hadamard_ratio(const Mat6& A, double det) {
+  double prod = 1.0;
+  for (int j = 0; j < 6; ++j) prod *= A.col(j).norm();
+  return prod > 0.0 ? std::abs(det) / prod : 0.0;
+}
+
+/// Refines a sign change of det Ĵ between s_prev (det d0) and s_prev advanced by h (det d1)
+/// by the Illinois variant of regula falsi on the partial step length. Returns the arc length.
+template <class Stepper>
+double refine_root(const WireParams& p, Stepper& st, const RodState& s_prev, double h, double d0, double d1) {
+  double a = 0.0;
+  double b = h;
+  double fa = d0;
+  double fb = d1;
+  const double tol = 1e-13 * p.L;
+  for (int it = 0; it < 100 && std::abs(b - a) > tol; ++it) {
+    const double c = (a * fb - b * fa) / (fb - fa);
+    const double fc = det_hat(p, st.partial(s_prev, c).J);
+    if (!std::isfinite(fc)) break;
+    if (fc == 0.0) return s_prev.t + c;
+    if ((fc > 0.0) != (fb > 0.0)) {
+      a = b;
+      fa = fb;
+    } else {
+      fa *= 0.5;
+    }
+    b = c;
+    fb = fc;
+  }
+  return s_prev.t + b;
+}
+
+/// σ_min/σ_max of Ĵ.
+double singular_ratio(const WireParams& p, const Mat6& J) {
+  const Eigen::JacobiSVD<Mat6> svd(dimensionless_jacobian(p, J));
+  const auto& sv = svd.singularValues();
+  return sv(0) > 0.0 ? sv(5) / sv(0) : 0.0;
+}
+
+/// Hadamard-ratio dips below this fraction of its running maximum trigger the SVD cross-check.
+constexpr double kDipFraction = 1e-3;
+
+/// Golden-section minimisation of σ_min/σ_max of Ĵ over [s0.t, s0.t + w]. A double root
+/// (det Ĵ touching zero, or two roots closer than a grid step) drives it to ~0; a shallow dip
+/// keeps it comparable to the bracket's values.
+template <class Stepper>
+bool double_root_between(const WireParams& p, Stepper& st, const RodState& s0, double w) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = 0.0;
+  double b = w;
+  const double edge =
+      std::max(singular_ratio(p, st.partial(s0, a).J), singular_ratio(p, st.partial(s0, b).J));
+  double x1 = b - g * (b - a);
+  double x2 = a + g * (b - a);
+  double f1 = singular_ratio(p, st.partial(s0, x1).J);
+  double f2 = singular_ratio(p, st.partial(s0, x2).J);
+  for (int it = 0; it < 40; ++it) {
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = singular_ratio(p, st.partial(s0, x1).J);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = singular_ratio(p, st.partial(s0, x2).J);
+    }
+  }
+  return std::min(f1, f2) < kDoubleRootTolerance * edge;
+}
+
+template <class Stepper>
+void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, Stepper& st, int intervals,
+               int sub, bool variational, ForwardResult& r) {
+  const int total = intervals * sub;
+  const double h = p.L / total;
+  const bool stab = opt.stability;
+  const bool want_nodes = opt.self_intersection;
+  RodState s = RodState::initial(a);
+  RodState s_prev = s;
+  std::vector<Vec3> nodes;
+  if (want_nodes) {
+    nodes.reserve(static_cast<std::size_t>(total) + 1);
+    nodes.push_back(s.p);
+  }
+  const auto m = static_cast<std::size_t>(intervals) + 1;
+  r.points.reserve(m);
+  r.points.push_back(s.p);
+  if (opt.frames) {
+    r.frames.reserve(m);
+    r.frames.push_back(s.R);
+  }
+  if (opt.point_jacobians) {
+    r.point_jacobians.reserve(m);
+    r.point_jacobians.push_back(Eigen::Matrix<double, 3, 6>::Zero());
+  }
+  const double t_skip = stability_skip(load_scale(p, a)) * p.L;
+  bool have_ref = false;
+  double d_prev = 0.0;
+  double ratio_prev = -1.0;
+  double ratio_prev2 = -1.0;
+  double ratio_max = 0.0;
+  RodState s_before_prev = s;
+  if (stab) {
+    r.det_t.reserve(static_cast<std::size_t>(total) + 1);
+    r.det.reserve(static_cast<std::size_t>(total) + 1);
+    r.det_t.push_back(0.0);
+    r.det.push_back(0.0);
+  }
+  for (int i = 1; i <= total; ++i) {
+    if (stab) {
+      s_before_prev = s_prev;
+      s_prev = s;
+    }
+    if (!st.advance(s, h)) {
+      r.ok = false;
+      return;
+    }
+    if (i == total) s.t = p.L;  // no round-off drift at the tip
+    if (want_nodes) nodes.push_back(s.p);
+    if (i % sub == 0) {
+      r.points.push_back(s.p);
+      if (opt.frames) r.frames.push_back(s.R);
+      if (opt.point_jacobians) r.point_jacobians.push_back(s.R * s.J.bottomRows<3>());
+    }
+    if (!stab) continue;
+    const Mat6 Jh = dimensionless_jacobian(p, s.J);
+    const double d = Jh.determinant();
+    r.det_t.push_back(s.t);
+    r.det.push_back(d);
+    if (s.t < t_skip) continue;  // first-steps rule (stability.hpp)
+    const double ratio = hadamard_ratio(Jh, d);
+    if (!have_ref) {
+      have_ref = true;
+      // The leading t̃¹⁴ term of det Ĵ is positive: a negative first kept sample means a
+      // conjugate point before t_skip (only possible if the integrator is under-resolved).
+      if (!(d > 0.0)) r.conjugate_points.push_back(s.t);
+    } else if ((d > 0.0) != (d_prev > 0.0) || d == 0.0) {
+      r.conjugate_points.push_back(refine_root(p, st, s_prev, h, d_prev, d));
+    } else if (ratio_prev >= 0.0 && ratio_prev2 >= 0.0 && ratio_prev < ratio_prev2 && ratio_prev <= ratio &&
+               ratio_prev < kDipFraction * ratio_max) {
+      // Deep interior local minimum of the Hadamard ratio at s_prev: singular-value
+      // cross-check for a double root, which the sign test cannot see.
+      if (double_root_between(p, st, s_before_prev, 2.0 * h)) r.conjugate_points.push_back(s_prev.t);
+    }
+    ratio_max = std::max(ratio_max, ratio);
+    d_prev = d;
+    ratio_prev2 = ratio_prev;
+    ratio_prev = ratio;
+  }
+  r.tip = s.pose();
+  r.tip_wrench = s.mu;
+  if (variational) r.jacobian = s.J;
+  if (stab) {
+    const Eigen::JacobiSVD<Mat6> svd(dimensionless_jacobian(p, s.J));
+    r.min_singular = svd.singularValues()(5);
+    r.stable = have_ref && r.conjugate_points.empty() && !r.singular;
+  }
+  if (want_nodes)
+    r.self_intersecting = self_intersecting(nodes, h, 2.0 * p.radius, M_PI * 2.0 * p.radius + 2.0 * h);
+  r.ok = true;
+}
+
+}  // namespace
+
+bool is_singular(const WireParams& p, const Vec6& a) {
+  const Vec6 ah = normalise(p, a);
+  const double off = std::sqrt(ah(1) * ah(1) + ah(2) * ah(2) + ah(4) * ah(4) + ah(5) * ah(5));
+  return off <= kSingularTolerance;
+}
+
+ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& opt_in) {
+  ForwardResult r;
+  if (auto e = p.validate()) {
+    r.error = *e;
+    return r;
+  }
+  if (!a.allFinite()) {
+    r.error = "wrench a must be finite";
+    return r;
+  }
+  if (opt_in.points < 2) {
+    r.error = "points must be >= 2";
+    return r;
+  }
+  if (opt_in.steps < 0) {
+    r.error = "steps must be >= 0";
+    return r;
+  }
+  ForwardOptions opt = opt_in;
+  if (opt.stability || opt.point_jacobians) opt.jacobian = true;
+  r.singular = is_singular(p, a);
+  const int intervals = opt.points - 1;
+  const int wanted = opt.steps > 0 ? opt.steps : default_steps(p, a);
+  const int sub = std::max(1, (wanted + intervals - 1) / intervals);
+  r.steps = intervals * sub;
+  if (opt.integrator == Integrator::kCvode) {
+    CvodeStepper st;
+    st.p = &p;
+    st.rtol = opt.rtol;
+    st.atol = opt.atol;
+    st.variational = opt.jacobian;
+    st.start(RodState::initial(a));
+    integrate(p, a, opt, st, intervals, sub, opt.jacobian, r);
+    if (!r.ok) r.error = st.error.empty() ? "CVODE failed" : st.error;
+  } else {
+    LieStepper st{RodCoefficients::from(p), opt.jacobian};
+    integrate(p, a, opt, st, intervals, sub, opt.jacobian, r);
+  }
+  return r;
+}
+
+}  // namespace ftwire::rod

@@ -1,0 +1,35 @@
+#include "ftwire/rod/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ftwire/rod/metric.hpp"
+
+namespace ftwire::rod {
+
+Mat6 dimensionless_jacobian(const WireParams& p, const Mat6& J) {
+  Mat6 Jh = J;
+  const double L = p.L;
+  const double c2 = p.c(1);
+  Jh.bottomRows<3>() /= L;
+  Jh.leftCols<3>() *= c2 / L;
+  Jh.rightCols<3>() *= c2 / (L * L);
+  return Jh;
+}
+
+double load_scale(const WireParams& p, const Vec6& a) {
+  const Vec6 ah = normalise(p, a);
+  return std::max({1.0, ah.head<3>().norm(), std::sqrt(ah.tail<3>().norm())});
+}
+
+double stability_skip(double lambda) { return std::min(0.05, 0.25 / std::max(1.0, lambda)); }
+
+int default_steps(const WireParams& p, const Vec6& a) {
+  // Error of the 4th-order step ~ (λ h̃)⁴: 24 steps per unit of λ keep it near 1e-7 L on the
+  // strongly bent and twisted shapes of the error table (README), 64 at least.
+  const double lambda = load_scale(p, a) + (p.u_rest * p.L).norm();
+  const double n = std::ceil(24.0 * lambda);
+  return static_cast<int>(std::clamp(n, 64.0, 20000.0));
+}
+
+}  // namespace ftwire::rod

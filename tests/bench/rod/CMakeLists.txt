@@ -1,0 +1,1 @@
+ftwire_add_benchmark(bench_rod SOURCES bench_rod.cpp DEPS ftwire::rod)

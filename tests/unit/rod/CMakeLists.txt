@@ -1,0 +1,5 @@
+set(_rod_test_deps ftwire::rod ftwire::geometry)
+ftwire_add_gtest(rod_forward_test SOURCES forward_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
+ftwire_add_gtest(rod_stability_test SOURCES stability_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
+ftwire_add_gtest(rod_inverse_test SOURCES inverse_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
+ftwire_add_gtest(rod_real_data_test SOURCES real_data_test.cpp DEPS ${_rod_test_deps} LABELS unit data TIMEOUT 300)
