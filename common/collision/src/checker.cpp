@@ -1,8 +1,9 @@
 #include "ftwire/collision/checker.hpp"
 
+#include <fcl/fcl.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fcl/fcl.h>
 #include <limits>
 #include <utility>
 
@@ -76,7 +77,8 @@ struct CollisionChecker::Impl {
       obstacle_box.push_back(aabb_of(*obstacles.back()));
     }
     for (const auto& g : scene.grippers) {
-      grippers.push_back(std::make_unique<fcl::CollisionObjectd>(make_geometry(g.shape), to_fcl(g.shape.pose)));
+      grippers.push_back(
+          std::make_unique<fcl::CollisionObjectd>(make_geometry(g.shape), to_fcl(g.shape.pose)));
       gripper_box.push_back(aabb_of(*grippers.back()));
     }
   }
@@ -132,33 +134,39 @@ struct CollisionChecker::Impl {
   }
 
   /// Signed distance (m) with nearest points on a (pa) and b (pb), world frame, and the unit
-  /// normal from b towards a.
+  /// normal from b towards a. Separated pairs: FCL's distance query (exact for primitives up to
+  /// the GJK tolerance). Overlapping pairs: FCL's contacts (penetration depth, contact normal and
+  /// point; FCL's signed distance is not reliable for every primitive pair in 0.7).
   double signed_distance(fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, Vec3& pa, Vec3& pb, Vec3& n) {
     ++calls;
-    fcl::DistanceRequestd req(true, true);
+    fcl::DistanceRequestd req(true, false, 0.0, 0.0, 1e-8);
     fcl::DistanceResultd res;
     fcl::distance(&a, &b, req, res);
-    pa = res.nearest_points[0];
-    pb = res.nearest_points[1];
-    const double d = res.min_distance;
-    const Vec3 diff = pa - pb;
-    if (d > 1e-9 && diff.norm() > 1e-12) {
-      n = diff.normalized();
-    } else {
-      // Touching or penetrating: take FCL's contact normal (from a to b) reversed.
-      ++calls;
-      fcl::CollisionRequestd creq(1, true);
-      fcl::CollisionResultd cres;
-      fcl::collide(&a, &b, creq, cres);
-      if (cres.numContacts() > 0) {
-        const auto& c = cres.getContact(0);
-        n = -c.normal.normalized();
-        if (d > 0.0 || d < -1e-9 || diff.norm() < 1e-12) pa = pb = c.pos;
-      } else {
-        n = diff.norm() > 1e-12 ? Vec3(-diff.normalized()) : Vec3::UnitZ();
-      }
+    if (res.min_distance > 0.0) {
+      pa = res.nearest_points[0];
+      pb = res.nearest_points[1];
+      const Vec3 diff = pa - pb;
+      n = diff.norm() > 1e-15 ? Vec3(diff.normalized()) : Vec3::UnitZ();
+      return res.min_distance;
     }
-    return d;
+    ++calls;
+    fcl::CollisionRequestd creq(8, true);
+    fcl::CollisionResultd cres;
+    fcl::collide(&a, &b, creq, cres);
+    if (cres.numContacts() == 0) {  // touching within FCL's tolerance
+      pa = pb = res.nearest_points[0];
+      n = Vec3::UnitZ();
+      return 0.0;
+    }
+    std::size_t deepest = 0;
+    for (std::size_t k = 1; k < cres.numContacts(); ++k) {
+      if (cres.getContact(k).penetration_depth > cres.getContact(deepest).penetration_depth) deepest = k;
+    }
+    const auto& c = cres.getContact(deepest);
+    // FCL's normal points from a to b; it is zero when a's axis passes through b's centre.
+    n = c.normal.norm() > 1e-12 ? Vec3(-c.normal.normalized()) : Vec3::UnitZ();
+    pa = pb = c.pos;
+    return -c.penetration_depth;
   }
 
   struct Pair {
@@ -231,7 +239,9 @@ struct CollisionChecker::Impl {
     std::vector<Contact> deepest(nobs + grippers.size());
     std::vector<bool> hit(deepest.size(), false);
     for (const auto& p : ps) {
-      if (p.lower >= out.min_distance && p.lower >= m) break;
+      // Pairs left cannot be nearer than the best so far, and cannot collide (their AABBs, inflated
+      // capsules included, are apart: lower bound > margin).
+      if (p.lower >= out.min_distance && p.lower > m) break;
       Contact c;
       c.obstacle = p.obstacle;
       c.gripper = p.gripper;
@@ -240,7 +250,7 @@ struct CollisionChecker::Impl {
       if (p.segment >= 0) {
         auto& cap = *capsule_objs[static_cast<std::size_t>(p.segment)];
         auto& other = p.obstacle >= 0 ? *obstacles[static_cast<std::size_t>(p.obstacle)]
-                                       : *grippers[static_cast<std::size_t>(p.gripper)];
+                                      : *grippers[static_cast<std::size_t>(p.gripper)];
         const double d = signed_distance(cap, other, pa, pb, n);
         c.distance = d + m;
         c.point_wire = pa + m * n;  // from the inflated surface back to the wire's surface

@@ -59,7 +59,8 @@ class Reader {
     return n.Scalar();
   }
 
-  Obstacle obstacle(const YAML::Node& n, const std::string& ctx, const std::set<std::string>& extra = {}) const {
+  Obstacle obstacle(const YAML::Node& n, const std::string& ctx,
+                    const std::set<std::string>& extra = {}) const {
     if (!n.IsMap()) fail(n, ctx + " must be a map");
     static const std::set<std::string> known = {"name",   "type",     "size",       "half_size", "radius",
                                                 "length", "position", "quaternion", "rpy"};
@@ -208,7 +209,8 @@ std::optional<std::string> Obstacle::validate() const {
       }
       break;
     case ShapeType::kCylinder:
-      if (!finite_positive(radius) || !finite_positive(length)) return "cylinder radius and length must be > 0";
+      if (!finite_positive(radius) || !finite_positive(length))
+        return "cylinder radius and length must be > 0";
       break;
     case ShapeType::kSphere:
       if (!finite_positive(radius)) return "sphere radius must be > 0";

@@ -10,8 +10,8 @@
 namespace ftwire::collision {
 namespace {
 
-constexpr double kR = 0.001;     // wire radius, m
-constexpr double kTol = 1e-5;    // FCL GJK distance tolerance is 1e-6; allow some slack
+constexpr double kR = 0.001;   // wire radius, m
+constexpr double kTol = 1e-5;  // FCL GJK distance tolerance is 1e-6; allow some slack
 
 /// Straight wire from (0,0,0) to (len,0,0) with n points.
 std::vector<Vec3> straight(double len = 1.0, int n = 51) {
@@ -159,8 +159,10 @@ TEST(Checker, RandomSpheresMatchBruteForceAndFastPathAgrees) {
   for (int trial = 0; trial < 200; ++trial) {
     Scene s;
     for (int k = 0; k < 3; ++k) {
-      s.obstacles.push_back(Obstacle::sphere("s" + std::to_string(k), 0.01 + 0.05 * (u(rng) + 0.3),
-                                             at({0.5 + u(rng), u(rng) * 0.5, u(rng) * 0.5})));
+      std::string name = "s";  // (not "s" + to_string: GCC 12 -Wrestrict false positive)
+      name += std::to_string(k);
+      s.obstacles.push_back(Obstacle::sphere(name, 0.01 + 0.05 * (u(rng) + 0.3),
+                                             at({0.5 + u(rng), u(rng) * 0.2, u(rng) * 0.2})));
     }
     // A bent wire: parabola in the xy plane, varying point counts (the capsule pool is reused).
     const double bend = u(rng);
@@ -179,11 +181,8 @@ TEST(Checker, RandomSpheresMatchBruteForceAndFastPathAgrees) {
       }
     }
     const auto r = c.check(p);
-    if (expect > 1e-3) {
-      EXPECT_NEAR(r.min_distance, expect, kTol) << trial;
-    } else {
-      EXPECT_NEAR(r.min_distance, expect, 1e-3) << trial;  // penetration depth: EPA precision
-    }
+    // Sphere–capsule is closed form in FCL, penetration depth included.
+    EXPECT_NEAR(r.min_distance, expect, kTol) << trial;
     EXPECT_EQ(r.in_collision, expect < margin) << trial;
     EXPECT_EQ(c.in_collision(p), r.in_collision) << trial;
     collisions += r.in_collision ? 1 : 0;

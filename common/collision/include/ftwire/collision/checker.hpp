@@ -33,9 +33,9 @@ struct Contact {
   /// Index into Scene::grippers when a gripper shape is involved (wire–gripper or
   /// gripper–obstacle pair), −1 otherwise.
   int gripper = -1;
-  std::string name;         ///< name of the obstacle (or of the gripper shape if obstacle == −1)
-  int segment = -1;         ///< wire segment [p_i, p_{i+1}] index i; −1 for a gripper–obstacle pair
-  double distance = 0.0;    ///< surface-to-surface, m; < 0 is penetration depth (see file doc)
+  std::string name;       ///< name of the obstacle (or of the gripper shape if obstacle == −1)
+  int segment = -1;       ///< wire segment [p_i, p_{i+1}] index i; −1 for a gripper–obstacle pair
+  double distance = 0.0;  ///< surface-to-surface, m; < 0 is penetration depth (see file doc)
   Vec3 point_wire = Vec3::Zero();      ///< witness point on the wire's surface, base frame, m
   Vec3 point_obstacle = Vec3::Zero();  ///< witness point on the obstacle's surface, base frame, m
   /// Unit normal in the base frame pointing from the obstacle towards the wire: the direction in
