@@ -4,8 +4,8 @@
 
 namespace ftwire::identification {
 
-bool differential_residuals(const rod::WireParams& p, std::span<const Sample> samples,
-                            const CostOptions& opt, Eigen::VectorXd& r) {
+bool differential_residuals(const rod::WireParams& p, std::span<const Sample> samples, const CostOptions& opt,
+                            Eigen::VectorXd& r) {
   const int n = static_cast<int>(samples.size());
   r.resize(residual_count(CostKind::kDifferential, n));
   const rod::ForwardOptions fo = model_options(opt, true);

@@ -67,7 +67,9 @@ struct EstimatorArgs {
   }
 };
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
 
 nlohmann::json to_json(const id::Estimate& e) {
   nlohmann::json j;
@@ -112,7 +114,8 @@ std::function<int()> setup_identify(CLI::App& app) {
   auto from = std::make_shared<std::string>();
   args->add_to(app);
   // Modes are mutually exclusive; add `--excite` here (app.add_flag(...)->excludes(from_opt)).
-  auto* from_opt = app.add_option("--from", *from, "recorded CSV (t,tau_x..f_z,b_px..b_qw)")->check(CLI::ExistingFile);
+  auto* from_opt =
+      app.add_option("--from", *from, "recorded CSV (t,tau_x..f_z,b_px..b_qw)")->check(CLI::ExistingFile);
   return [args, from, from_opt]() -> int {
     if (from_opt->count() > 0) return run_from_file(*from, *args);
     std::cerr << "ftwire identify: choose a mode: --from FILE\n";

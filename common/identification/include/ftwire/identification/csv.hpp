@@ -15,7 +15,8 @@
 namespace ftwire::identification {
 
 /// The required header line.
-inline constexpr const char* kCsvHeader = "t,tau_x,tau_y,tau_z,f_x,f_y,f_z,b_px,b_py,b_pz,b_qx,b_qy,b_qz,b_qw";
+inline constexpr const char* kCsvHeader =
+    "t,tau_x,tau_y,tau_z,f_x,f_y,f_z,b_px,b_py,b_pz,b_qx,b_qy,b_qz,b_qw";
 
 struct CsvReadResult {
   bool ok = false;

@@ -9,8 +9,8 @@
 namespace ftwire::identification {
 
 struct DataCheckOptions {
-  int min_samples = 3;           ///< fewer → kTooFewSamples
-  int min_distinct_poses = 3;    ///< fewer distinct b̃ → kSinglePose
+  int min_samples = 3;         ///< fewer → kTooFewSamples
+  int min_distinct_poses = 3;  ///< fewer distinct b̃ → kSinglePose
   /// Two poses are distinct when ‖(ω, v/ℓ)‖ of log(b̃_i⁻¹ b̃_j) exceeds this (dimensionless;
   /// 2e-3 ≈ 0.1° or 1.6 mm at ℓ = 0.8 m, a few times typical arm-encoder noise).
   double min_pose_separation = 2e-3;
@@ -18,9 +18,9 @@ struct DataCheckOptions {
 
 struct DataCheck {
   Status status = Status::kOk;
-  std::string message;       ///< one line, empty when kOk
+  std::string message;  ///< one line, empty when kOk
   int samples = 0;
-  int distinct_poses = 0;    ///< greedy count of mutually distinct b̃ (see DataCheckOptions)
+  int distinct_poses = 0;  ///< greedy count of mutually distinct b̃ (see DataCheckOptions)
 };
 
 /// Checks that the samples can determine η at all: every sample valid (else kInvalidSample,

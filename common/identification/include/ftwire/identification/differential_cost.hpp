@@ -11,7 +11,7 @@ namespace ftwire::identification {
 /// pair i in rows 6i..6i+5, where J δã − δb̃ is the body twist error at the i-th second-gripper
 /// pose. Returns false (r unspecified) if the rod model fails for any pair.
 /// Requires opt.length_scale_m > 0.
-bool differential_residuals(const rod::WireParams& p, std::span<const Sample> samples,
-                            const CostOptions& opt, Eigen::VectorXd& r);
+bool differential_residuals(const rod::WireParams& p, std::span<const Sample> samples, const CostOptions& opt,
+                            Eigen::VectorXd& r);
 
 }  // namespace ftwire::identification

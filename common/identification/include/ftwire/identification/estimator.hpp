@@ -6,12 +6,13 @@
 /// each update. Offline: identify().
 ///
 /// One update() = data check → refresh the swarm on the current samples → `iterations_per_update`
-/// PSO iterations → LM from the swarm's best (and from the previous estimate, keeping the better)
-/// → the LM optimum is offered back to the swarm → uncertainty → converged rule. Everything is a
-/// deterministic function of (config, seed, samples, update sequence).
+/// PSO iterations (`initial_iterations` for a fresh swarm) → LM from the best `lm.starts`
+/// distinct personal bests (the previous optimum is one of them while it stays best), lowest cost
+/// wins → the LM optimum is offered back to the swarm → uncertainty → converged rule. Everything
+/// is a deterministic function of (config, seed, samples, update sequence).
 #include <array>
-#include <deque>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "ftwire/identification/bounds.hpp"
@@ -26,11 +27,11 @@ namespace ftwire::identification {
 /// Complete mutable state of an Estimator (what save_state() writes).
 struct EstimatorState {
   EstimatorConfig config{};
-  std::deque<Sample> samples;
-  std::vector<Particle> particles;           ///< empty until the first update with enough data
+  std::vector<Sample> samples;      ///< oldest first
+  std::vector<Particle> particles;  ///< empty until the first update with enough data
   std::array<std::uint64_t, 4> rng{};
-  Estimate estimate{};                       ///< latest
-  Estimate previous{};                       ///< the one before (for the converged rule)
+  Estimate estimate{};  ///< latest
+  Estimate previous{};  ///< the one before (for the converged rule)
   int updates = 0;
 };
 
@@ -53,11 +54,13 @@ class Estimator {
   void reset();
 
   [[nodiscard]] const EstimatorConfig& config() const { return state_.config; }
-  [[nodiscard]] const std::deque<Sample>& samples() const { return state_.samples; }
+  [[nodiscard]] const std::vector<Sample>& samples() const { return state_.samples; }
   [[nodiscard]] const EstimatorState& state() const { return state_; }
   [[nodiscard]] const Parameterisation& parameterisation() const { return param_; }
 
  private:
+  /// Cold-start seeding on the isotropic grid (PsoOptions::grid_c).
+  void seed_from_grid(Swarm& swarm, std::span<const Sample> samples, const CostOptions& cost) const;
   EstimatorState state_;
   Parameterisation param_;
   Rng rng_;

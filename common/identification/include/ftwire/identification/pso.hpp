@@ -17,14 +17,24 @@
 namespace ftwire::identification {
 
 struct PsoOptions {
-  int particles = 20;               ///< swarm size
-  int iterations_per_update = 6;    ///< swarm iterations per Estimator::update()
-  double inertia = 0.7298;          ///< w
-  double cognitive = 1.49618;       ///< c_p (pull to the personal best)
-  double social = 1.49618;          ///< c_g (pull to the global best)
-  double max_velocity = 0.25;       ///< per-axis speed limit, unit-cube lengths per iteration
-  int stagnation_limit = 8;         ///< iterations without personal improvement before re-seed
-  double improvement = 1e-9;        ///< relative decrease that counts as an improvement
+  int particles = 20;             ///< swarm size
+  int iterations_per_update = 6;  ///< swarm iterations per Estimator::update()
+  int initial_iterations = 25;    ///< iterations of the first update of a fresh swarm (cold start)
+  /// Cold start (Estimator): before the first iteration the cost is evaluated on a
+  /// grid_c × grid_L grid over (c, L) on the isotropic manifold c1 = c2 = c3 = c (log-spaced over
+  /// the bounds), using at most the first 10 samples, and the best half of the swarm is placed
+  /// at the best distinct grid points. Why: the cost's basin around the truth is narrow (±10-20 %
+  /// in L and c) against a box two decades wide, and blind uniform seeding misses it; the
+  /// dominant parameters are the overall stiffness and L, and c1/c2, c3/c2 are O(1) for real
+  /// wires. 0 disables.
+  int grid_c = 24;
+  int grid_L = 16;
+  double inertia = 0.7298;     ///< w
+  double cognitive = 1.49618;  ///< c_p (pull to the personal best)
+  double social = 1.49618;     ///< c_g (pull to the global best)
+  double max_velocity = 0.25;  ///< per-axis speed limit, unit-cube lengths per iteration
+  int stagnation_limit = 8;    ///< iterations without personal improvement before re-seed
+  double improvement = 1e-9;   ///< relative decrease that counts as an improvement
 };
 
 struct Particle {

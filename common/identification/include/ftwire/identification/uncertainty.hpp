@@ -14,14 +14,14 @@
 namespace ftwire::identification {
 
 struct Uncertainty {
-  bool ok = false;                          ///< false: m ≤ d or JᵀJ singular
-  Eigen::Vector4d sigma = Eigen::Vector4d::Zero();  ///< σ of (c1, c2, c3, L): N·m², N·m², N·m², m
+  bool ok = false;                                       ///< false: m ≤ d or JᵀJ singular
+  Eigen::Vector4d sigma = Eigen::Vector4d::Zero();       ///< σ of (c1, c2, c3, L): N·m², N·m², N·m², m
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  ///< Cov(η), same units squared
-  double residual_variance = 0.0;           ///< s², dimensionless (weighted residual units²)
+  double residual_variance = 0.0;                        ///< s², dimensionless (weighted residual units²)
   /// Condition number σ_max/σ_min of J with unit-norm columns (∞ if rank-deficient). Large means
   /// some combination of parameters is not determined by the data.
   double condition = 0.0;
-  int dof = 0;                              ///< m − d
+  int dof = 0;  ///< m − d
 };
 
 /// Computes the uncertainty at θ from the residuals r and their Jacobian J (∂r/∂θ).
