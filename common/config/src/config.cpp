@@ -75,6 +75,12 @@ ConfigError Config::error(const std::string& key, const std::string& reason) con
   return ConfigError("config error: " + file_ + ": key '" + path(key) + "': " + reason);
 }
 
+std::string Config::to_yaml() const {
+  YAML::Emitter out;
+  out << node_;
+  return out.c_str();
+}
+
 std::string Config::scalar_text(const std::string& key) const {
   const auto n = node_[key];
   if (n.IsScalar()) return n.Scalar();

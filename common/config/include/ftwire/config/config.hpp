@@ -49,6 +49,8 @@ class Config {
   void allow_only(const std::set<std::string>& allowed) const;
 
   ConfigError error(const std::string& key, const std::string& reason) const;
+  /// This section as YAML text (for libraries with their own YAML loaders).
+  std::string to_yaml() const;
   const std::string& file() const { return file_; }
   std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
 

@@ -1,0 +1,1 @@
+ftwire_add_executable(ftwire-sim SOURCES main.cpp sim_service.cpp DEPS ftwire::service ftwire::sim ftwire::bridge)
