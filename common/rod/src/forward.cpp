@@ -19,17 +19,20 @@ namespace {
 /// Singular set tolerance on the dimensionless |(â2, â3, â5, â6)|.
 constexpr double kSingularTolerance = 1e-9;
 
-/// Fixed-step Lie-group RK4: advance by h; `partial` restarts from a stored state.
+/// Fixed-step Lie-group RK4 (fast transposed-variational path): advance by h; `partial`
+/// restarts from a stored state.
 struct LieStepper {
+  using State = LieState;
   RodCoefficients rc;
   bool variational = true;
-  bool advance(RodState& s, double h) {
-    lie_rk4_step(rc, h, s, variational);
+  static State initial(const Vec6& a) { return LieState::initial(a); }
+  bool advance(State& s, double h) {
+    lie_rk4_step_fast(rc, h, s, variational);
     return true;
   }
-  RodState partial(const RodState& s0, double d) {
-    RodState s = s0;
-    lie_rk4_step(rc, d, s, true);
+  State partial(const State& s0, double d) {
+    State s = s0;
+    lie_rk4_step_fast(rc, d, s, true);
     return s;
   }
 };
@@ -37,6 +40,8 @@ struct LieStepper {
 /// CVODE: one continuous adaptive run through the output grid; partial steps (root
 /// refinement) restart a fresh run from the stored state.
 struct CvodeStepper {
+  using State = RodState;
+  static State initial(const Vec6& a) { return RodState::initial(a); }
   const WireParams* p = nullptr;
   double rtol = 1e-8;
   double atol = 1e-10;
@@ -59,19 +64,60 @@ struct CvodeStepper {
   }
 };
 
-double det_hat(const WireParams& p, const Mat6& J) { return dimensionless_jacobian(p, J).determinant(); }
+/// J(t) of either stepper's state.
+const Mat6& jac(const RodState& s) { return s.J; }
+Mat6 jac(const LieState& s) { return s.J(); }
+
+/// Determinant of a 6×6 matrix by Gaussian elimination with partial pivoting, fixed-size loops
+/// (column operations on contiguous columns; ~5× fewer instructions than the generic LU).
+double det6(Mat6 A) {
+  double det = 1.0;
+  for (int k = 0; k < 6; ++k) {
+    int piv = k;
+    double best = std::abs(A(k, k));
+    for (int i = k + 1; i < 6; ++i) {
+      if (std::abs(A(i, k)) > best) {
+        best = std::abs(A(i, k));
+        piv = i;
+      }
+    }
+    if (best == 0.0) return 0.0;
+    if (piv != k) {
+      A.row(piv).swap(A.row(k));
+      det = -det;
+    }
+    const double d = A(k, k);
+    det *= d;
+    double l[6];
+    for (int i = k + 1; i < 6; ++i) l[i] = A(i, k) / d;
+    for (int j = k + 1; j < 6; ++j) {
+      const double akj = A(k, j);
+      for (int i = k + 1; i < 6; ++i) A(i, j) -= l[i] * akj;
+    }
+  }
+  return det;
+}
+
+/// Element-wise scale of dimensionless_jacobian(): Ĵ = J ∘ S (same as stability.cpp).
+Mat6 dimensionless_scale(const WireParams& p) {
+  Mat6 S = dimensionless_jacobian(p, Mat6::Ones());
+  return S;
+}
+
+double det_hat(const Mat6& S, const Mat6& J) { return det6(J.cwiseProduct(S)); }
 
 /// Hadamard ratio |det A| / Π‖A_j‖ ∈ [0, 1]: scale-free measure of how close A is to singular.
 double hadamard_ratio(const Mat6& A, double det) {
   double prod = 1.0;
-  for (int j = 0; j < 6; ++j) prod *= A.col(j).norm();
-  return prod > 0.0 ? std::abs(det) / prod : 0.0;
+  for (int j = 0; j < 6; ++j) prod *= A.col(j).squaredNorm();
+  return prod > 0.0 ? std::abs(det) / std::sqrt(prod) : 0.0;
 }
 
 /// Refines a sign change of det Ĵ between s_prev (det d0) and s_prev advanced by h (det d1)
 /// by the Illinois variant of regula falsi on the partial step length. Returns the arc length.
 template <class Stepper>
-double refine_root(const WireParams& p, Stepper& st, const RodState& s_prev, double h, double d0, double d1) {
+double refine_root(const WireParams& p, const Mat6& S, Stepper& st, const typename Stepper::State& s_prev,
+                   double h, double d0, double d1) {
   double a = 0.0;
   double b = h;
   double fa = d0;
@@ -79,7 +125,7 @@ double refine_root(const WireParams& p, Stepper& st, const RodState& s_prev, dou
   const double tol = 1e-13 * p.L;
   for (int it = 0; it < 100 && std::abs(b - a) > tol; ++it) {
     const double c = (a * fb - b * fa) / (fb - fa);
-    const double fc = det_hat(p, st.partial(s_prev, c).J);
+    const double fc = det_hat(S, jac(st.partial(s_prev, c)));
     if (!std::isfinite(fc)) break;
     if (fc == 0.0) return s_prev.t + c;
     if ((fc > 0.0) != (fb > 0.0)) {
@@ -108,43 +154,74 @@ constexpr double kDipFraction = 1e-3;
 /// (det Ĵ touching zero, or two roots closer than a grid step) drives it to ~0; a shallow dip
 /// keeps it comparable to the bracket's values.
 template <class Stepper>
-bool double_root_between(const WireParams& p, Stepper& st, const RodState& s0, double w) {
+bool double_root_between(const WireParams& p, Stepper& st, const typename Stepper::State& s0, double w) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = 0.0;
   double b = w;
   const double edge =
-      std::max(singular_ratio(p, st.partial(s0, a).J), singular_ratio(p, st.partial(s0, b).J));
+      std::max(singular_ratio(p, jac(st.partial(s0, a))), singular_ratio(p, jac(st.partial(s0, b))));
   double x1 = b - g * (b - a);
   double x2 = a + g * (b - a);
-  double f1 = singular_ratio(p, st.partial(s0, x1).J);
-  double f2 = singular_ratio(p, st.partial(s0, x2).J);
+  double f1 = singular_ratio(p, jac(st.partial(s0, x1)));
+  double f2 = singular_ratio(p, jac(st.partial(s0, x2)));
   for (int it = 0; it < 40; ++it) {
     if (f1 < f2) {
       b = x2;
       x2 = x1;
       f2 = f1;
       x1 = b - g * (b - a);
-      f1 = singular_ratio(p, st.partial(s0, x1).J);
+      f1 = singular_ratio(p, jac(st.partial(s0, x1)));
     } else {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + g * (b - a);
-      f2 = singular_ratio(p, st.partial(s0, x2).J);
+      f2 = singular_ratio(p, jac(st.partial(s0, x2)));
     }
   }
   return std::min(f1, f2) < kDoubleRootTolerance * edge;
 }
 
+/// Centreline jet at a step node: p, p' = R e1, p'' = R (u × e1) (u the curvature there).
+struct Jet {
+  Vec3 p, d1, d2;
+};
+Jet jet(const RodCoefficients& rc, const Mat3& R, const Vec3& p, const Vec6& mu) {
+  const Vec3 u = curvature(rc, mu);
+  return {p, R.col(0), u(2) * R.col(1) - u(1) * R.col(2)};
+}
+
+/// Quintic Hermite interpolation of the centreline between two step nodes (value, first and
+/// second derivative at both ends), at fraction s ∈ [0, 1] of a step of length h. Error
+/// ≤ h⁶ max|p⁽⁶⁾| / 46080: far below the integrator's error at the default step counts.
+Vec3 hermite5(const Jet& a, const Jet& b, double h, double s) {
+  const double s2 = s * s;
+  const double s3 = s2 * s;
+  const double s4 = s3 * s;
+  const double s5 = s4 * s;
+  const double h0 = 1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5;
+  const double h1 = s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5;
+  const double h2 = 0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5;
+  const double h3 = 10.0 * s3 - 15.0 * s4 + 6.0 * s5;
+  const double h4 = -4.0 * s3 + 7.0 * s4 - 3.0 * s5;
+  const double h5 = 0.5 * s3 - s4 + 0.5 * s5;
+  return h0 * a.p + (h1 * h) * a.d1 + (h2 * h * h) * a.d2 + h3 * b.p + (h4 * h) * b.d1 + (h5 * h * h) * b.d2;
+}
+
+/// Integrates on `total` uniform steps. If `sub` > 0 every sub-th step ends at an output point
+/// (aligned grid, intervals·sub = total); if sub = 0 the output points are interpolated
+/// (hermite5) from the step nodes around them.
 template <class Stepper>
 void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, Stepper& st, int intervals,
-               int sub, bool variational, ForwardResult& r) {
-  const int total = intervals * sub;
+               int total, int sub, bool variational, ForwardResult& r) {
   const double h = p.L / total;
   const bool stab = opt.stability;
   const bool want_nodes = opt.self_intersection;
-  RodState s = RodState::initial(a);
-  RodState s_prev = s;
+  const RodCoefficients rc = RodCoefficients::from(p);
+  const Mat6 S = dimensionless_scale(p);
+  using State = typename Stepper::State;
+  State s = Stepper::initial(a);
+  State s_prev = s;
   std::vector<Vec3> nodes;
   if (want_nodes) {
     nodes.reserve(static_cast<std::size_t>(total) + 1);
@@ -161,13 +238,17 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
     r.point_jacobians.reserve(m);
     r.point_jacobians.push_back(Eigen::Matrix<double, 3, 6>::Zero());
   }
+  // Interpolated output: next output index and the jet at the previous node.
+  int next_out = 1;
+  const double dt_out = p.L / intervals;
+  Jet jet_prev = sub == 0 ? jet(rc, s.R, s.p, s.mu) : Jet{};
   const double t_skip = stability_skip(load_scale(p, a)) * p.L;
   bool have_ref = false;
   double d_prev = 0.0;
   double ratio_prev = -1.0;
   double ratio_prev2 = -1.0;
   double ratio_max = 0.0;
-  RodState s_before_prev = s;
+  State s_before_prev = s;
   if (stab) {
     r.det_t.reserve(static_cast<std::size_t>(total) + 1);
     r.det.reserve(static_cast<std::size_t>(total) + 1);
@@ -185,14 +266,26 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
     }
     if (i == total) s.t = p.L;  // no round-off drift at the tip
     if (want_nodes) nodes.push_back(s.p);
-    if (i % sub == 0) {
-      r.points.push_back(s.p);
-      if (opt.frames) r.frames.push_back(s.R);
-      if (opt.point_jacobians) r.point_jacobians.push_back(s.R * s.J.bottomRows<3>());
+    if (sub > 0) {
+      if (i % sub == 0) {
+        r.points.push_back(s.p);
+        if (opt.frames) r.frames.push_back(s.R);
+        if (opt.point_jacobians) r.point_jacobians.push_back(s.R * jac(s).template bottomRows<3>());
+      }
+    } else {
+      const Jet jet_cur = jet(rc, s.R, s.p, s.mu);
+      const double t0 = (i - 1) * h;
+      while (next_out < intervals && next_out * dt_out <= i * h) {
+        const double frac = std::clamp((next_out * dt_out - t0) / h, 0.0, 1.0);
+        r.points.push_back(hermite5(jet_prev, jet_cur, h, frac));
+        ++next_out;
+      }
+      if (i == total) r.points.push_back(s.p);
+      jet_prev = jet_cur;
     }
     if (!stab) continue;
-    const Mat6 Jh = dimensionless_jacobian(p, s.J);
-    const double d = Jh.determinant();
+    const Mat6 Jh = jac(s).cwiseProduct(S);
+    const double d = det6(Jh);
     r.det_t.push_back(s.t);
     r.det.push_back(d);
     if (s.t < t_skip) continue;  // first-steps rule (stability.hpp)
@@ -203,7 +296,7 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
       // conjugate point before t_skip (only possible if the integrator is under-resolved).
       if (!(d > 0.0)) r.conjugate_points.push_back(s.t);
     } else if ((d > 0.0) != (d_prev > 0.0) || d == 0.0) {
-      r.conjugate_points.push_back(refine_root(p, st, s_prev, h, d_prev, d));
+      r.conjugate_points.push_back(refine_root(p, S, st, s_prev, h, d_prev, d));
     } else if (ratio_prev >= 0.0 && ratio_prev2 >= 0.0 && ratio_prev < ratio_prev2 && ratio_prev <= ratio &&
                ratio_prev < kDipFraction * ratio_max) {
       // Deep interior local minimum of the Hadamard ratio at s_prev: singular-value
@@ -217,9 +310,9 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   }
   r.tip = s.pose();
   r.tip_wrench = s.mu;
-  if (variational) r.jacobian = s.J;
+  if (variational) r.jacobian = jac(s);
   if (stab) {
-    const Eigen::JacobiSVD<Mat6> svd(dimensionless_jacobian(p, s.J));
+    const Eigen::JacobiSVD<Mat6> svd(dimensionless_jacobian(p, jac(s)));
     r.min_singular = svd.singularValues()(5);
     r.stable = have_ref && r.conjugate_points.empty() && !r.singular;
   }
@@ -259,8 +352,14 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
   r.singular = is_singular(p, a);
   const int intervals = opt.points - 1;
   const int wanted = opt.steps > 0 ? opt.steps : default_steps(p, a);
-  const int sub = std::max(1, (wanted + intervals - 1) / intervals);
-  r.steps = intervals * sub;
+  // Step grid. Frames, point Jacobians and the CVODE reference need state at the output points:
+  // aligned grid (every sub-th step ends at one, at least `wanted` steps). Plain points with the
+  // fixed-step integrator: exactly `wanted` steps, points interpolated (quintic Hermite).
+  const bool aligned =
+      opt.integrator == Integrator::kCvode || opt.frames || opt.point_jacobians || wanted % intervals == 0;
+  const int sub = aligned ? std::max(1, (wanted + intervals - 1) / intervals) : 0;
+  const int total = aligned ? intervals * sub : wanted;
+  r.steps = total;
   if (opt.integrator == Integrator::kCvode) {
     CvodeStepper st;
     st.p = &p;
@@ -268,11 +367,11 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
     st.atol = opt.atol;
     st.variational = opt.jacobian;
     st.start(RodState::initial(a));
-    integrate(p, a, opt, st, intervals, sub, opt.jacobian, r);
+    integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
     if (!r.ok) r.error = st.error.empty() ? "CVODE failed" : st.error;
   } else {
     LieStepper st{RodCoefficients::from(p), opt.jacobian};
-    integrate(p, a, opt, st, intervals, sub, opt.jacobian, r);
+    integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
   }
   return r;
 }

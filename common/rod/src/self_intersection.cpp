@@ -77,6 +77,9 @@ bool self_intersecting(const std::vector<Vec3>& nodes, double ds, double diamete
           const auto& a1 = nodes[static_cast<std::size_t>(i + 1)];
           const auto& b0 = nodes[static_cast<std::size_t>(j)];
           const auto& b1 = nodes[static_cast<std::size_t>(j + 1)];
+          // Cheap reject: both segments lie within half their length of their midpoints.
+          const double reach2 = 0.5 * ((a1 - a0).norm() + (b1 - b0).norm()) + diameter;
+          if ((a0 + a1 - b0 - b1).squaredNorm() > 4.0 * reach2 * reach2) continue;
           if (segment_distance(a0, a1, b0, b1) < diameter) return true;
         }
       }

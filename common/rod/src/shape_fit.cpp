@@ -236,11 +236,9 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     res.error = "bad fit options";
     return res;
   }
-  Vec6 start = Vec6::Zero();
+  std::vector<std::pair<double, Vec6>> starts;  // (coarse cost, â) candidates for the final LM
   int total_it = 0;
-  if (opt.seed) {
-    start = normalise(p, *opt.seed);
-  } else {
+  if (!opt.seed) {
     // Global stage. (1) Rank scrambled-Halton candidates in the box of dimensionless wrenches
     // by their marker cost on a coarse model (cheap: no Jacobian, 32 steps); half of the
     // candidates fill the whole box, half a box 4× smaller (weakly bent shapes). (2) Refine the
@@ -294,21 +292,40 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     const auto n_best = std::min<std::size_t>(static_cast<std::size_t>(opt.global_starts), cand.size());
     std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(n_best), cand.end(),
                       [](const auto& x, const auto& y) { return x.first < y.first; });
-    double best = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < n_best; ++k) {
       const Lm r =
           levenberg_marquardt(p, chain, chain_ordered, cand[k].second, coarse_points, coarse_steps, 15);
       total_it += r.iterations;
-      if (r.cost < best) {
-        best = r.cost;
-        start = r.ah;
-      }
+      starts.emplace_back(r.cost, r.ah);
     }
+    std::stable_sort(starts.begin(), starts.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+  } else {
+    starts.emplace_back(0.0, normalise(p, *opt.seed));
   }
-  // One discretisation for the final LM (the default step count depends on the load).
-  const int fine_steps = std::max(opt.points - 1, default_steps(p, denormalise(p, start)));
-  Lm fin = levenberg_marquardt(p, markers, opt.ordered, start, opt.points, fine_steps, opt.max_iterations);
-  total_it += fin.iterations;
+  // Final LM on the fine model from the best coarse result; if it ends in a poor minimum
+  // (RMS above fallback_rms), from the next coarse results in order (at most kFinalTries in
+  // all): the coarse model can rank a far basin first on strongly bent shapes, and trying the
+  // runners-up is much cheaper than the escalation below.
+  constexpr std::size_t kFinalTries = 3;
+  const double fallback_cost =
+      0.5 * static_cast<double>(markers.size()) * std::pow(opt.fallback_rms / p.L, 2);
+  Lm fin;
+  fin.cost = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < std::min(kFinalTries, starts.size()); ++k) {
+    const Vec6 st = starts[k].second;
+    // One discretisation per LM run (the default step count depends on the load). The fit
+    // needs frames and ∂p/∂a at the points, i.e. steps that end on them: the multiple of
+    // points − 1 nearest to half the default count (model error ≤ ~3e-6·L, README table — three
+    // orders below marker noise; the reported RMS uses the full default model).
+    const int iv = opt.points - 1;
+    const int half = default_steps(p, denormalise(p, st)) / 2;
+    const int fine_steps = iv * std::max(1, (half + iv / 2) / iv);
+    const Lm r = levenberg_marquardt(p, markers, opt.ordered, st, opt.points, fine_steps, opt.max_iterations);
+    total_it += r.iterations;
+    if (r.cost < fin.cost) fin = r;
+    if (fin.cost <= fallback_cost) break;
+  }
   if (std::sqrt(2.0 * fin.cost / static_cast<double>(markers.size())) * p.L > opt.fallback_rms &&
       (opt.seed || opt.escalations > 0)) {
     // Poor minimum. Warm start: redo cold. Cold start: redo with a 4× larger global stage

@@ -24,7 +24,10 @@ struct ForwardOptions {
   bool point_jacobians = false;   ///< return ∂p(t_k)/∂a at each output point (implies jacobian)
   Integrator integrator = Integrator::kLieRk4;
   int steps = 0;        ///< fixed-step count for kLieRk4 (and the CVODE output grid);
-                        ///< 0 = default_steps() (stability.hpp), never fewer than points − 1
+                        ///< 0 = default_steps() (stability.hpp). With frames, point_jacobians or
+                        ///< kCvode the grid is rounded up to a multiple of points − 1 (steps end on
+                        ///< the output points); otherwise exactly this many steps are taken and the
+                        ///< points are interpolated (quintic Hermite on p, p', p'' at the nodes)
   double rtol = 1e-8;   ///< CVODE relative tolerance
   double atol = 1e-10;  ///< CVODE absolute tolerance
 };

@@ -15,5 +15,6 @@ inline constexpr int kIdentify = 123;        ///< tests/integration/identify
 inline constexpr int kArm = 124;             ///< tests/integration/arm
 inline constexpr int kPlan = 125;            ///< tests/integration/plan
 inline constexpr int kE2e = 130;             ///< tests/e2e
+inline constexpr int kLatencyBench = 140;    ///< tests/bench/latency (sensing → shape chain)
 
 }  // namespace ftwire::test::domain

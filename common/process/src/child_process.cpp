@@ -1,4 +1,4 @@
-#include "ftwire/test/child_process.hpp"
+#include "ftwire/process/child_process.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,7 +16,7 @@
 
 extern char** environ;
 
-namespace ftwire::test {
+namespace ftwire::process {
 
 namespace {
 std::string slurp(const std::string& path) {
@@ -27,7 +28,11 @@ std::string slurp(const std::string& path) {
 int decode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
 }  // namespace
 
-std::string binary(const std::string& name) { return std::string(FTWIRE_BIN_DIR) + "/" + name; }
+std::string executable_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
 
 std::string temp_dir(const std::string& tag) {
   std::string templ = (std::filesystem::temp_directory_path() / ("ftwire-" + tag + "-XXXXXX")).string();
@@ -35,10 +40,11 @@ std::string temp_dir(const std::string& tag) {
   return templ;
 }
 
-ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::string> env) {
-  const std::string dir = temp_dir("child");
-  out_path_ = dir + "/stdout";
-  err_path_ = dir + "/stderr";
+ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::string> env,
+                           const std::string& log_dir, const std::string& log_name) {
+  const std::string dir = log_dir.empty() ? temp_dir("child") : log_dir;
+  out_path_ = dir + "/" + log_name + ".stdout";
+  err_path_ = dir + "/" + log_name + ".stderr";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -69,7 +75,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::strin
   const int rc = posix_spawn(&pid_, argv[0].c_str(), &actions, &attr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
 }
 
 ChildProcess::~ChildProcess() {
@@ -108,4 +114,4 @@ int ChildProcess::terminate(std::chrono::milliseconds grace) {
 std::string ChildProcess::stdout_text() const { return slurp(out_path_); }
 std::string ChildProcess::stderr_text() const { return slurp(err_path_); }
 
-}  // namespace ftwire::test
+}  // namespace ftwire::process

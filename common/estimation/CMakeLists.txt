@@ -1,0 +1,10 @@
+# ftwire::estimation — shape estimation backends behind one interface (analytic Kirchhoff model
+# now, the learned SnCAE decoder later), the WireState flag encoding shared by producers and
+# consumers, and a latest-value mailbox. No DDS: services/shape_estimation wires it to topics.
+# Needs common/rod, which is added after this folder (alphabetical order): test the skip list.
+if("rod" IN_LIST FTWIRE_SKIP_PARTS)
+  return()
+endif()
+ftwire_add_library(estimation
+  SOURCES src/shape_backend.cpp src/analytic_backend.cpp src/wire_state_flags.cpp
+  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen Threads::Threads)

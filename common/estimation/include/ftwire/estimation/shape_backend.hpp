@@ -1,0 +1,63 @@
+#pragma once
+/// @file Shape estimation backend: wire state a → wire shape, behind one interface so that the
+/// analytic Kirchhoff model (AnalyticBackend) and the learned decoder (learning issue) are
+/// interchangeable in `ftwire-shape`.
+///
+/// Frames and units (DESIGN.md §3): a = (τ1, τ2, τ3, f1, f2, f3), torque first, N·m and N, in
+/// the base gripper's wire frame; every output point and pose is in that frame, metres.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftwire/rod/wire_params.hpp"
+
+namespace ftwire::estimation {
+
+using geometry::Mat3;
+using geometry::Pose;
+using geometry::Vec3;
+using geometry::Vec6;
+
+/// One estimated shape.
+struct ShapeEstimate {
+  bool ok = false;              ///< false: see error (bad input, integrator failure, no model)
+  std::string error;            ///< one line when !ok
+  std::vector<Vec3> points;     ///< centreline, base wire frame, m; t_k = k·L/(m−1)
+  std::vector<Mat3> frames;     ///< body rotation at each point (empty unless requested)
+  Pose tip = Pose::Identity();  ///< predicted second-gripper wire frame b in the base frame
+  bool stable = false;          ///< equilibrium stable (false when not tested)
+  bool singular = false;        ///< a is in the singular set (straight wire, det J ≡ 0)
+};
+
+/// Common options of every backend.
+struct ShapeOptions {
+  int points = 100;                ///< m ≥ 2 output points
+  bool stability = true;           ///< run the stability test (costs ≈ 5–10× a plain shape)
+  bool frames = false;             ///< also return the body frames at the points
+  bool self_intersection = false;  ///< analytic backend: check self-contact (slower)
+  int steps = 0;                   ///< analytic backend: integrator steps, 0 = rod default rule
+  /// One-line error naming the field, nothing if valid.
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// Interface of a shape model. Not thread-safe: one backend per worker thread.
+class ShapeBackend {
+ public:
+  virtual ~ShapeBackend() = default;
+  /// Model name as published in WireShape.model ("kirchhoff", "sncae", ...).
+  [[nodiscard]] virtual std::string model() const = 0;
+  /// Replaces the wire parameters (e.g. from the latched WireParams topic). Returns a one-line
+  /// error and keeps the previous parameters if `p` is invalid.
+  [[nodiscard]] virtual std::optional<std::string> set_params(const rod::WireParams& p) = 0;
+  [[nodiscard]] virtual const rod::WireParams& params() const = 0;
+  /// Shape for wire state a. Never throws; problems give ok = false.
+  virtual ShapeEstimate estimate(const Vec6& a) = 0;
+};
+
+/// Creates a backend by name ("analytic"); nullptr and `error` set for an unknown name or bad
+/// options/parameters.
+std::unique_ptr<ShapeBackend> make_backend(const std::string& name, const rod::WireParams& params,
+                                           const ShapeOptions& options, std::string& error);
+
+}  // namespace ftwire::estimation

@@ -1,0 +1,349 @@
+#include "shape_service.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/time.hpp"
+#include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
+#include "ftwire/service/logging.hpp"
+
+namespace ftwire::services {
+namespace {
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+geometry::Vec3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace
+
+ShapeService::~ShapeService() { stop(); }
+
+std::string ShapeService::describe() const {
+  using namespace dds::topics;
+  return "consumes " + std::string(kWireState) + ", " + std::string(kParams) + " (latched), " +
+         std::string(kArmState) + "; produces " + std::string(kShape) + ", " + std::string(kShapeMarker) +
+         ", " + std::string(kModelResidual) + ", " + std::string(kEvents) + " (backend " + backend_name_ +
+         ")";
+}
+
+void ShapeService::configure(const config::Config& s) {
+  s.allow_only({"backend", "nominal", "points", "stability", "frames", "self_intersection", "steps",
+                "frame_id", "marker_rate_hz", "marker_width_m", "monitor", "collision"});
+  backend_name_ = s.get<std::string>("backend", "analytic");
+  if (backend_name_ != "analytic")
+    throw s.error("backend", "must be 'analytic' (got '" + backend_name_ + "')");
+
+  const auto n = s.section("nominal");
+  n.allow_only({"c", "length", "radius"});
+  nominal_ = rod::WireParams{};
+  nominal_.c = vec3(n.numbers("c", 3, {nominal_.c(0), nominal_.c(1), nominal_.c(2)}));
+  for (int i = 0; i < 3; ++i) {
+    if (!(nominal_.c(i) > 0.0)) throw n.error("c", "stiffness must be > 0");
+  }
+  nominal_.L = n.number("length", nominal_.L, 1e-4, 1e3);
+  nominal_.radius = n.number("radius", nominal_.radius, 0.0, 1.0);
+  if (auto e = nominal_.validate()) throw n.error("", *e);
+
+  options_ = estimation::ShapeOptions{};
+  const double points = s.number("points", 100, 2, 10000);
+  if (std::floor(points) != points) throw s.error("points", "must be an integer");
+  options_.points = static_cast<int>(points);
+  options_.stability = s.get<bool>("stability", true);
+  options_.frames = s.get<bool>("frames", false);
+  options_.self_intersection = s.get<bool>("self_intersection", false);
+  options_.steps = static_cast<int>(s.number("steps", 0, 0, 1e6));
+  frame_id_ = s.get<std::string>("frame_id", "base_wire");
+  marker_rate_hz_ = s.number("marker_rate_hz", 30.0, 0.0, 1000.0);
+  marker_width_m_ = s.number("marker_width_m", 0.004, 1e-5, 1.0);
+
+  const auto m = s.section("monitor");
+  m.allow_only({"enabled", "rotation_threshold_rad", "translation_threshold_m", "sustain_s", "clear_s",
+                "hysteresis", "max_gap_s", "arm_state_max_age_s"});
+  monitor_enabled_ = m.get<bool>("enabled", true);
+  monitor_config_ = sensing::ModelMonitorConfig{};
+  monitor_config_.rotation_threshold_rad =
+      m.number("rotation_threshold_rad", monitor_config_.rotation_threshold_rad, 0.0, 10.0);
+  monitor_config_.translation_threshold_m =
+      m.number("translation_threshold_m", monitor_config_.translation_threshold_m, 0.0, 100.0);
+  monitor_config_.sustain_s = m.number("sustain_s", monitor_config_.sustain_s, 0.0, 3600.0);
+  monitor_config_.clear_s = m.number("clear_s", monitor_config_.clear_s, 0.0, 3600.0);
+  monitor_config_.hysteresis = m.number("hysteresis", monitor_config_.hysteresis, 1e-6, 1.0);
+  monitor_config_.max_gap_s = m.number("max_gap_s", monitor_config_.max_gap_s, 1e-6, 3600.0);
+  arm_state_max_age_s_ = m.number("arm_state_max_age_s", 0.5, 1e-6, 3600.0);
+  if (auto e = monitor_config_.validate()) throw m.error("", *e);
+
+  const auto c = s.section("collision");
+  c.allow_only({"enabled", "window_s", "threshold", "threshold_moving", "rearm_fraction", "holdoff_s"});
+  collision_enabled_ = c.get<bool>("enabled", true);
+  collision_config_ = sensing::CollisionConfig{};
+  collision_config_.window_s = c.number("window_s", collision_config_.window_s, 1e-6, 60.0);
+  collision_config_.threshold = c.number("threshold", collision_config_.threshold, 1e-9, 1e9);
+  collision_config_.threshold_moving =
+      c.number("threshold_moving", collision_config_.threshold_moving, 1e-9, 1e9);
+  collision_config_.rearm_fraction = c.number("rearm_fraction", collision_config_.rearm_fraction, 1e-6, 1.0);
+  collision_config_.holdoff_s = c.number("holdoff_s", collision_config_.holdoff_s, 0.0, 3600.0);
+  if (auto e = collision_config_.validate()) throw c.error("", *e);
+
+  std::string error;
+  backend_ = estimation::make_backend(backend_name_, nominal_, options_, error);
+  if (!backend_) throw s.error("", error);
+  current_params_ = nominal_;
+}
+
+void ShapeService::start(service::Context& ctx) {
+  ctx_ = &ctx;
+  auto& p = ctx.participant;
+  using namespace dds::topics;
+  shape_pub_ = std::make_unique<dds::Publisher<wire_msgs::msg::WireShapePubSubType>>(
+      p, kShape, dds::Role::kSensorStream);
+  marker_pub_ = std::make_unique<dds::Publisher<visualization_msgs::msg::MarkerPubSubType>>(
+      p, kShapeMarker, dds::Role::kSensorStream);
+  residual_pub_ = std::make_unique<dds::Publisher<geometry_msgs::msg::PoseStampedPubSubType>>(
+      p, kModelResidual, dds::Role::kSensorStream);
+  event_pub_ =
+      std::make_unique<dds::Publisher<wire_msgs::msg::EventPubSubType>>(p, kEvents, dds::Role::kReliable);
+  if (monitor_enabled_) monitor_ = std::make_unique<sensing::ModelMonitor>(monitor_config_);
+
+  thread_ = std::thread([this] { run(); });
+
+  params_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>>(
+      p, kParams, dds::Role::kLatched,
+      [this](const wire_msgs::msg::WireParams& m, const dds::SampleMeta&) { on_params(m); });
+  arm_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>>(
+      p, kArmState, dds::Role::kSensorStream,
+      [this](const wire_msgs::msg::ArmState& m, const dds::SampleMeta&) {
+        Arm a;
+        a.b = dds::from_msg(m.b());
+        a.moving = m.moving();
+        a.receive_ns = steady_ns();
+        std::lock_guard lock(mutex_);
+        arm_ = a;
+      });
+  state_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>>(
+      p, kWireState, dds::Role::kSensorStream,
+      [this](const wire_msgs::msg::WireState& m, const dds::SampleMeta&) { on_state(m); });
+}
+
+void ShapeService::on_params(const wire_msgs::msg::WireParams& m) {
+  rod::WireParams p;
+  {
+    std::lock_guard lock(mutex_);
+    p = current_params_;
+  }
+  p.c = geometry::Vec3(m.c()[0], m.c()[1], m.c()[2]);
+  p.L = m.length();
+  p.radius = nominal_.radius;
+  if (auto e = p.validate()) {
+    ctx_->health->set_error("wire params refused: " + *e);
+    spdlog::warn("{}: wire params refused: {}", name(), *e);
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    pending_params_ = p;
+    current_params_ = p;
+    ++params_generation_;
+  }
+  spdlog::info("{}: wire params c = [{}, {}, {}] N·m², L = {} m ({})", name(), p.c(0), p.c(1), p.c(2), p.L,
+               m.method());
+}
+
+void ShapeService::on_state(const wire_msgs::msg::WireState& m) {
+  received_.fetch_add(1, std::memory_order_relaxed);
+  ctx_->health->count_in();
+  const geometry::Vec6 a = dds::from_array(m.a());
+  if (!estimation::wire_flags::is_valid(m.flags()) || !a.allFinite()) {
+    invalid_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (collision_enabled_) {
+    bool moving = false;
+    std::uint64_t generation = 0;
+    rod::WireParams params;
+    {
+      std::lock_guard lock(mutex_);
+      moving = arm_ && arm_->moving;
+      generation = params_generation_;
+      params = current_params_;
+    }
+    if (!collision_ || generation != collision_generation_) {
+      sensing::CollisionConfig cc = collision_config_;
+      const auto scales = sensing::CollisionConfig::for_wire(params.c(1), params.L);
+      cc.torque_scale_nm = scales.torque_scale_nm;
+      cc.force_scale_n = scales.force_scale_n;
+      collision_ = std::make_unique<sensing::CollisionDetector>(cc);
+      collision_generation_ = generation;
+    }
+    sensing::ProcessedSample ps;
+    ps.stamp_ns = dds::from_msg_time(m.header().stamp());
+    ps.sequence = m.seq();
+    ps.wrench = a;
+    sensing::MotionHint hint;
+    hint.arm_moving = moving;
+    if (auto ev = collision_->update(ps, hint)) {
+      collisions_.fetch_add(1, std::memory_order_relaxed);
+      wire_msgs::msg::Event e;
+      e.header().stamp(dds::to_msg_time(ev->stamp_ns));
+      e.header().frame_id(frame_id_);
+      e.kind(wire_msgs::msg::Event_Constants::COLLISION);
+      e.source(name());
+      std::ostringstream text;
+      text << "collision: unexplained wrench jump " << ev->magnitude << " (normalised) > " << ev->threshold
+           << " over " << (ev->stamp_ns - ev->reference_stamp_ns) * 1e-6 << " ms"
+           << (moving ? ", arm moving" : "");
+      e.text(text.str());
+      e.wrench_jump(dds::to_array(ev->wrench_jump));
+      e.value(ev->magnitude);
+      event_pub_->publish(e);
+      spdlog::warn("{}: {}", name(), e.text());
+    }
+  }
+  mailbox_.put(m);
+}
+
+void ShapeService::run() {
+  while (!stop_.load()) {
+    auto m = mailbox_.take(std::chrono::milliseconds(50));
+    if (!m) continue;
+    {
+      std::lock_guard lock(mutex_);
+      if (pending_params_) {
+        if (auto e = backend_->set_params(*pending_params_)) ctx_->health->set_error(*e);
+        pending_params_.reset();
+      }
+    }
+    const std::int64_t t0 = steady_ns();
+    const estimation::ShapeEstimate e = backend_->estimate(dds::from_array(m->a()));
+    const auto dt = static_cast<std::uint64_t>(steady_ns() - t0);
+    compute_ns_total_.fetch_add(dt, std::memory_order_relaxed);
+    if (dt > compute_ns_max_.load(std::memory_order_relaxed))
+      compute_ns_max_.store(dt, std::memory_order_relaxed);
+    computed_.fetch_add(1, std::memory_order_relaxed);
+    if (!e.ok) {
+      failed_.fetch_add(1, std::memory_order_relaxed);
+      ctx_->health->set_error("shape failed for seq " + std::to_string(m->seq()) + ": " + e.error);
+      continue;
+    }
+    publish_shape(*m, e);
+    publish_marker(*m, e);
+    if (monitor_) monitor(*m, e);
+  }
+}
+
+void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e) {
+  wire_msgs::msg::WireShape s;
+  s.header().stamp(m.header().stamp());
+  s.header().frame_id(frame_id_);
+  s.points().reserve(e.points.size());
+  for (const auto& p : e.points) s.points().push_back(dds::to_point(p));
+  for (const auto& R : e.frames) {
+    const Eigen::Quaterniond q(R);
+    geometry_msgs::msg::Quaternion mq;
+    mq.w(q.w());
+    mq.x(q.x());
+    mq.y(q.y());
+    mq.z(q.z());
+    s.frames().push_back(mq);
+  }
+  s.stable(e.stable);
+  s.singular(e.singular);
+  s.predicted_b(dds::to_msg(e.tip));
+  s.model(backend_->model());
+  s.source_sequence(m.seq());
+  s.raw_stamp(m.raw_stamp());
+  s.a(m.a());
+  shape_pub_->publish(s);
+  ctx_->health->count_out();
+  published_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void ShapeService::publish_marker(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e) {
+  if (marker_rate_hz_ <= 0.0) return;
+  const std::int64_t now = steady_ns();
+  if (last_marker_ns_ != 0 && static_cast<double>(now - last_marker_ns_) < 1e9 / marker_rate_hz_) return;
+  last_marker_ns_ = now;
+  namespace MC = visualization_msgs::msg::Marker_Constants;
+  visualization_msgs::msg::Marker mk;
+  mk.header().stamp(m.header().stamp());
+  mk.header().frame_id(frame_id_);
+  mk.ns("ftwire_shape");
+  mk.id(0);
+  mk.type(MC::LINE_STRIP);
+  mk.action(MC::ADD);
+  mk.pose().orientation().w(1.0);
+  mk.scale().x(marker_width_m_);  // LINE_STRIP: line width, m
+  mk.color().a(1.0F);
+  // Green when stable, red when unstable (or not tested).
+  mk.color().r(e.stable ? 0.1F : 0.9F);
+  mk.color().g(e.stable ? 0.8F : 0.1F);
+  mk.color().b(0.1F);
+  mk.points().reserve(e.points.size());
+  for (const auto& p : e.points) mk.points().push_back(dds::to_point(p));
+  marker_pub_->publish(mk);
+}
+
+void ShapeService::monitor(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e) {
+  std::optional<Arm> arm;
+  {
+    std::lock_guard lock(mutex_);
+    arm = arm_;
+  }
+  if (!arm || static_cast<double>(steady_ns() - arm->receive_ns) > arm_state_max_age_s_ * 1e9) return;
+  const std::int64_t stamp = dds::from_msg_time(m.header().stamp());
+  const sensing::ModelResidual r = monitor_->update(stamp, e.tip, arm->b);
+  if (!r.valid) return;
+  geometry_msgs::msg::PoseStamped ps;
+  ps.header().stamp(m.header().stamp());
+  ps.header().frame_id("second_wire");
+  ps.pose(dds::to_msg(arm->b.inverse() * e.tip));
+  residual_pub_->publish(ps);
+  if (r.raised) {
+    wire_msgs::msg::Event ev;
+    ev.header().stamp(m.header().stamp());
+    ev.header().frame_id(frame_id_);
+    ev.kind(wire_msgs::msg::Event_Constants::MODEL_RESIDUAL);
+    ev.source(name());
+    std::ostringstream text;
+    text << "model residual above threshold for " << r.above_for_s << " s: rotation " << r.rotation_rad
+         << " rad, translation " << r.translation_m << " m (wrong parameters or slipping grasp?)";
+    ev.text(text.str());
+    ev.value(r.translation_m);
+    event_pub_->publish(ev);
+    spdlog::warn("{}: {}", name(), ev.text());
+  } else if (r.cleared) {
+    spdlog::info("{}: model residual back below threshold", name());
+  }
+}
+
+bool ShapeService::tick(service::Context& /*ctx*/) { return true; }
+
+void ShapeService::stop() {
+  state_sub_.reset();
+  params_sub_.reset();
+  arm_sub_.reset();
+  stop_.store(true);
+  mailbox_.close();
+  if (thread_.joinable()) {
+    thread_.join();
+    const std::uint64_t n = computed_.load();
+    const double mean_us =
+        n > 0 ? 1e-3 * static_cast<double>(compute_ns_total_.load()) / static_cast<double>(n) : 0.0;
+    spdlog::info(
+        "{}: {} wire state(s) received, {} invalid, {} skipped (newer waiting), {} failed, {} shape(s) "
+        "published, {} collision(s); backend time per shape mean {:.1f} us, max {:.1f} us",
+        name(), received_.load(), invalid_.load(), mailbox_.skipped(), failed_.load(), published_.load(),
+        collisions_.load(), mean_us, 1e-3 * static_cast<double>(compute_ns_max_.load()));
+  }
+  shape_pub_.reset();
+  marker_pub_.reset();
+  residual_pub_.reset();
+  event_pub_.reset();
+}
+
+}  // namespace ftwire::services

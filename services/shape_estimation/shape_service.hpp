@@ -1,0 +1,118 @@
+#pragma once
+/// @file `ftwire-shape`: wires the shape backends (common/estimation), the model monitor and
+/// the collision detector (common/sensing) to DDS.
+///
+/// Consumes: WireState (topics::kWireState), WireParams (topics::kParams, latched; until the
+/// first one arrives the nominal parameters of the configuration are used), ArmState
+/// (measured b, arm moving).
+/// Produces: WireShape (topics::kShape) for every valid WireState the worker gets to;
+/// visualization_msgs/Marker LINE_STRIP (topics::kShapeMarker, frame "base_wire", decimated);
+/// model residual (topics::kModelResidual, geometry_msgs/PoseStamped: the pose
+/// E = b_measured⁻¹ · b_predicted, i.e. the predicted second-gripper wire frame expressed in the
+/// measured one, frame_id "second_wire"; identity = no residual); Events MODEL_RESIDUAL (alarm
+/// raised) and COLLISION (wrench_jump = unexplained jump of a, N·m and N).
+///
+/// Threads: the WireState callback runs the collision detector (every valid sample, cheap) and
+/// puts the state into a one-slot mailbox; a worker computes the shape. If a newer state
+/// arrives before the worker took the previous one, the previous one is skipped and counted:
+/// the shape is always that of the newest state and no backlog builds up.
+#include <geometry_msgs/msg/PoseStampedPubSubTypes.h>
+#include <visualization_msgs/msg/MarkerPubSubTypes.h>
+#include <wire_msgs/msg/ArmStatePubSubTypes.h>
+#include <wire_msgs/msg/EventPubSubTypes.h>
+#include <wire_msgs/msg/WireParamsPubSubTypes.h>
+#include <wire_msgs/msg/WireShapePubSubTypes.h>
+#include <wire_msgs/msg/WireStatePubSubTypes.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/subscriber.hpp"
+#include "ftwire/estimation/latest_mailbox.hpp"
+#include "ftwire/estimation/shape_backend.hpp"
+#include "ftwire/sensing/collision_detector.hpp"
+#include "ftwire/sensing/model_monitor.hpp"
+#include "ftwire/service/service.hpp"
+
+namespace ftwire::services {
+
+class ShapeService final : public service::Service {
+ public:
+  ShapeService() = default;
+  ~ShapeService() override;
+
+  std::string name() const override { return "ftwire-shape"; }
+  std::string describe() const override;
+  void configure(const config::Config& section) override;
+  void start(service::Context& ctx) override;
+  bool tick(service::Context& ctx) override;
+  void stop() override;
+
+ private:
+  struct Arm {
+    geometry::Pose b = geometry::Pose::Identity();
+    bool moving = false;
+    std::int64_t receive_ns = 0;  ///< local steady time of reception, ns
+  };
+
+  void run();  ///< worker thread
+  void on_state(const wire_msgs::msg::WireState& m);
+  void on_params(const wire_msgs::msg::WireParams& m);
+  void publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
+  void publish_marker(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
+  void monitor(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
+
+  // Configuration.
+  std::string backend_name_ = "analytic";
+  rod::WireParams nominal_;
+  estimation::ShapeOptions options_;
+  std::string frame_id_ = "base_wire";
+  double marker_rate_hz_ = 30.0;
+  double marker_width_m_ = 0.004;
+  bool monitor_enabled_ = true;
+  sensing::ModelMonitorConfig monitor_config_;
+  double arm_state_max_age_s_ = 0.5;
+  bool collision_enabled_ = true;
+  sensing::CollisionConfig collision_config_;  ///< scales are replaced from the current params
+
+  // Runtime.
+  service::Context* ctx_ = nullptr;
+  std::unique_ptr<estimation::ShapeBackend> backend_;      ///< worker thread only
+  std::unique_ptr<sensing::ModelMonitor> monitor_;         ///< worker thread only
+  std::unique_ptr<sensing::CollisionDetector> collision_;  ///< WireState callback only
+  std::unique_ptr<dds::Publisher<wire_msgs::msg::WireShapePubSubType>> shape_pub_;
+  std::unique_ptr<dds::Publisher<visualization_msgs::msg::MarkerPubSubType>> marker_pub_;
+  std::unique_ptr<dds::Publisher<geometry_msgs::msg::PoseStampedPubSubType>> residual_pub_;
+  std::unique_ptr<dds::Publisher<wire_msgs::msg::EventPubSubType>> event_pub_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>> state_sub_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>> params_sub_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>> arm_sub_;
+
+  estimation::LatestMailbox<wire_msgs::msg::WireState> mailbox_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+
+  std::mutex mutex_;  ///< guards the fields below
+  std::optional<rod::WireParams> pending_params_;
+  rod::WireParams current_params_;
+  std::uint64_t params_generation_ = 0;
+  std::optional<Arm> arm_;
+
+  std::uint64_t collision_generation_ = 0;  ///< WireState callback only
+  std::int64_t last_marker_ns_ = 0;         ///< worker only
+
+  std::atomic<std::uint64_t> received_{0};
+  std::atomic<std::uint64_t> invalid_{0};
+  std::atomic<std::uint64_t> failed_{0};
+  std::atomic<std::uint64_t> published_{0};
+  std::atomic<std::uint64_t> collisions_{0};
+  std::atomic<std::uint64_t> computed_{0};          ///< backend calls
+  std::atomic<std::uint64_t> compute_ns_total_{0};  ///< wall time in the backend, ns
+  std::atomic<std::uint64_t> compute_ns_max_{0};    ///< ns
+};
+
+}  // namespace ftwire::services

@@ -1,0 +1,183 @@
+/// bench_latency: spawns ftwire-sensing (sim driver) and ftwire-shape on a private DDS domain,
+/// publishes raw wrenches at a fixed rate (1 kHz, 10 s by default) and measures, per sample,
+/// raw publish → WireState received and raw publish → WireShape received (same host, same
+/// clock: WireShape.raw_stamp carries the raw sample's stamp through the chain).
+///
+/// Prints p50 / p90 / p99 / max latency and the lost fraction (raw samples without a WireShape;
+/// includes states the shape service skipped because a newer one was waiting). Exit code 0
+/// when the targets of issue 5 are met (p50 ≤ 1 ms, p99 ≤ 3 ms, loss ≤ 0.1 %), 1 otherwise,
+/// 2 on a setup failure.
+///
+/// Usage: bench_latency [--seconds S] [--rate HZ] [--domain D] [--stability on|off]
+/// (--stability off: ftwire-shape skips the det J stability test, ≈ 5–10× cheaper per shape).
+#include <geometry_msgs/msg/WrenchStampedPubSubTypes.h>
+#include <wire_msgs/msg/WireShapePubSubTypes.h>
+#include <wire_msgs/msg/WireStatePubSubTypes.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <unordered_set>
+
+#include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/subscriber.hpp"
+#include "ftwire/dds/topics.hpp"
+#include "ftwire/test/domains.hpp"
+#include "service_harness.hpp"
+
+namespace {
+using namespace std::chrono_literals;
+using ftwire::geometry::Vec6;
+namespace t = ftwire::test;
+
+/// Latencies (ns) of one hop, keyed by raw stamp so duplicates are not counted twice.
+struct Hop {
+  std::mutex mutex;
+  std::unordered_set<std::int64_t> seen;
+  std::vector<std::int64_t> latency_ns;
+  /// Raw stamps before this are warm-up (nothing is recorded until it is set).
+  std::atomic<std::int64_t> measure_from_ns{std::numeric_limits<std::int64_t>::max()};
+
+  void add(std::int64_t raw_stamp, std::int64_t now) {
+    std::lock_guard lock(mutex);
+    if (raw_stamp < measure_from_ns || !seen.insert(raw_stamp).second) return;
+    latency_ns.push_back(now - raw_stamp);
+  }
+};
+
+double percentile_ms(std::vector<std::int64_t> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size() - 1), std::ceil(q * static_cast<double>(v.size())) - 1));
+  return static_cast<double>(v[i]) * 1e-6;
+}
+
+void report(const char* name, Hop& hop, std::size_t published) {
+  std::lock_guard lock(hop.mutex);
+  const double loss = 1.0 - static_cast<double>(hop.latency_ns.size()) / static_cast<double>(published);
+  std::printf(
+      "%-22s received %7zu / %7zu  loss %.4f %%  p50 %.3f ms  p90 %.3f ms  p99 %.3f ms  max %.3f ms\n", name,
+      hop.latency_ns.size(), published, 100.0 * loss, percentile_ms(hop.latency_ns, 0.50),
+      percentile_ms(hop.latency_ns, 0.90), percentile_ms(hop.latency_ns, 0.99),
+      percentile_ms(hop.latency_ns, 1.0));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 10.0;
+  double rate = 1000.0;
+  int domain = t::domain::kLatencyBench;
+  std::string stability = "on";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--rate"))
+      rate = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--domain"))
+      domain = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--stability"))
+      stability = argv[i + 1];
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_latency [--seconds S] [--rate HZ] [--domain D] [--stability on|off]\n");
+      return 2;
+    }
+  }
+  const std::string dds_section = "dds:\n  domain_id: " + std::to_string(domain) + "\n";
+  const std::string sensing_cfg =
+      t::write_config("bench-sensing", dds_section +
+                                           "ftwire-sensing:\n  pipeline:\n    filter: {type: none}\n"
+                                           "    faults: {stale_timeout_s: 0.1}\n");
+  const std::string shape_cfg =
+      t::write_config("bench-shape", dds_section + "ftwire-shape:\n  points: 100\n  stability: " +
+                                         std::string(stability == "off" ? "false" : "true") + "\n");
+
+  std::string error;
+  auto participant = t::make_participant(domain, "bench-latency", &error);
+  if (!participant) {
+    std::fprintf(stderr, "bench_latency: %s\n", error.c_str());
+    return 2;
+  }
+  Hop to_state, to_shape;
+  ftwire::dds::Publisher<geometry_msgs::msg::WrenchStampedPubSubType> raw(
+      participant, ftwire::dds::topics::kRawWrench, ftwire::dds::Role::kSensorStream);
+  ftwire::dds::Subscriber<wire_msgs::msg::WireStatePubSubType> states(
+      participant, ftwire::dds::topics::kWireState, ftwire::dds::Role::kSensorStream,
+      [&](const wire_msgs::msg::WireState& m, const ftwire::dds::SampleMeta&) {
+        if (!(m.flags() & 8u)) to_state.add(ftwire::dds::from_msg_time(m.raw_stamp()), ftwire::dds::now_ns());
+      });
+  ftwire::dds::Subscriber<wire_msgs::msg::WireShapePubSubType> shapes(
+      participant, ftwire::dds::topics::kShape, ftwire::dds::Role::kSensorStream,
+      [&](const wire_msgs::msg::WireShape& m, const ftwire::dds::SampleMeta&) {
+        to_shape.add(ftwire::dds::from_msg_time(m.raw_stamp()), ftwire::dds::now_ns());
+      });
+
+  t::ChildProcess sensing({t::binary("ftwire-sensing"), "--config", sensing_cfg, "--log-level", "warn"});
+  t::ChildProcess shape({t::binary("ftwire-shape"), "--config", shape_cfg, "--log-level", "info"});
+  if (!raw.wait_for_readers(1, 30s) || !states.wait_for_writers(1, 30s) || !shapes.wait_for_writers(1, 30s)) {
+    std::fprintf(stderr, "bench_latency: services not discovered\n%s\n%s\n", sensing.stderr_text().c_str(),
+                 shape.stderr_text().c_str());
+    return 2;
+  }
+
+  const Vec6 a0 = (Vec6() << 0.01, 0.02, 0.03, -0.05, 0.04, 0.02).finished();
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
+  auto publish_for = [&](double duration_s) {
+    const auto n = static_cast<std::size_t>(duration_s * rate);
+    auto next = std::chrono::steady_clock::now();
+    geometry_msgs::msg::WrenchStamped m;
+    m.header().frame_id("ft_sensor");
+    for (std::size_t k = 0; k < n; ++k) {
+      std::this_thread::sleep_until(next);
+      next += period;
+      const double s = std::sin(2.0 * M_PI * 0.5 * static_cast<double>(k) / rate);
+      m.header().stamp(ftwire::dds::to_msg_time(ftwire::dds::now_ns()));
+      m.wrench(ftwire::dds::to_wrench(a0 * (1.0 + 0.05 * s)));
+      raw.publish(m);
+    }
+    return n;
+  };
+
+  // Warm-up (discovery of the downstream pair, caches), excluded from the figures.
+  publish_for(1.0);
+  if (!shapes.wait_for_count(1, 10s)) {
+    std::fprintf(stderr, "bench_latency: no WireShape during warm-up\n%s\n%s\n",
+                 sensing.stderr_text().c_str(), shape.stderr_text().c_str());
+    return 2;
+  }
+  std::this_thread::sleep_for(200ms);
+  const std::int64_t from = ftwire::dds::now_ns();
+  to_state.measure_from_ns = from;
+  to_shape.measure_from_ns = from;
+  const std::size_t published = publish_for(seconds);
+  std::this_thread::sleep_for(500ms);  // let the last samples through
+
+  std::printf("bench_latency: %zu raw samples at %.0f Hz over DDS loopback (domain %d)\n", published, rate,
+              domain);
+  report("raw -> WireState", to_state, published);
+  report("raw -> WireShape", to_shape, published);
+  sensing.terminate();
+  shape.terminate();
+  const std::string shape_log = shape.stderr_text();
+  if (auto pos = shape_log.find("wire state(s) received"); pos != std::string::npos) {
+    const auto start = shape_log.rfind('\n', pos);
+    const auto end = shape_log.find('\n', pos);
+    std::printf("ftwire-shape: %s\n",
+                shape_log.substr(start == std::string::npos ? 0 : start + 1, end - start - 1).c_str());
+  }
+
+  std::lock_guard lock(to_shape.mutex);
+  const double p50 = percentile_ms(to_shape.latency_ns, 0.50);
+  const double p99 = percentile_ms(to_shape.latency_ns, 0.99);
+  const double loss = 1.0 - static_cast<double>(to_shape.latency_ns.size()) / static_cast<double>(published);
+  const bool ok = p50 <= 1.0 && p99 <= 3.0 && loss <= 0.001;
+  std::printf("targets (p50 <= 1 ms, p99 <= 3 ms, loss <= 0.1 %%): %s\n", ok ? "met" : "NOT met");
+  return ok ? 0 : 1;
+}
