@@ -13,6 +13,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../rod/CMakeLists.txt)
       src/data_check.cpp
       src/differential_cost.cpp
       src/estimator.cpp
+      src/excitation.cpp
       src/levenberg_marquardt.cpp
       src/persistence.cpp
       src/pso.cpp

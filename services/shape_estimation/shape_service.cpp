@@ -34,7 +34,7 @@ std::string ShapeService::describe() const {
 
 void ShapeService::configure(const config::Config& s) {
   s.allow_only({"backend", "nominal", "points", "stability", "frames", "self_intersection", "steps",
-                "frame_id", "marker_rate_hz", "marker_width_m", "monitor", "collision"});
+                "frame_id", "marker_rate_hz", "marker_width_m", "monitor", "collision", "max_backlog"});
   backend_name_ = s.get<std::string>("backend", "analytic");
   if (backend_name_ != "analytic")
     throw s.error("backend", "must be 'analytic' (got '" + backend_name_ + "')");
@@ -60,6 +60,8 @@ void ShapeService::configure(const config::Config& s) {
   options_.steps = static_cast<int>(s.number("steps", 0, 0, 1e6));
   frame_id_ = s.get<std::string>("frame_id", "base_wire");
   marker_rate_hz_ = s.number("marker_rate_hz", 30.0, 0.0, 1000.0);
+  mailbox_ = std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(
+      static_cast<std::size_t>(s.number("max_backlog", 16, 1, 10000)));
   marker_width_m_ = s.number("marker_width_m", 0.004, 1e-5, 1.0);
 
   const auto m = s.section("monitor");
@@ -204,12 +206,12 @@ void ShapeService::on_state(const wire_msgs::msg::WireState& m) {
       spdlog::warn("{}: {}", name(), e.text());
     }
   }
-  mailbox_.put(m);
+  mailbox_->put(m);
 }
 
 void ShapeService::run() {
   while (!stop_.load()) {
-    auto m = mailbox_.take(std::chrono::milliseconds(50));
+    auto m = mailbox_->take(std::chrono::milliseconds(50));
     if (!m) continue;
     {
       std::lock_guard lock(mutex_);
@@ -328,7 +330,7 @@ void ShapeService::stop() {
   params_sub_.reset();
   arm_sub_.reset();
   stop_.store(true);
-  mailbox_.close();
+  mailbox_->close();
   if (thread_.joinable()) {
     thread_.join();
     const std::uint64_t n = computed_.load();
@@ -337,7 +339,7 @@ void ShapeService::stop() {
     spdlog::info(
         "{}: {} wire state(s) received, {} invalid, {} skipped (newer waiting), {} failed, {} shape(s) "
         "published, {} collision(s); backend time per shape mean {:.1f} us, max {:.1f} us",
-        name(), received_.load(), invalid_.load(), mailbox_.skipped(), failed_.load(), published_.load(),
+        name(), received_.load(), invalid_.load(), mailbox_->skipped(), failed_.load(), published_.load(),
         collisions_.load(), mean_us, 1e-3 * static_cast<double>(compute_ns_max_.load()));
   }
   shape_pub_.reset();

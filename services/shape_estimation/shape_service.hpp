@@ -13,9 +13,10 @@
 /// raised) and COLLISION (wrench_jump = unexplained jump of a, N·m and N).
 ///
 /// Threads: the WireState callback runs the collision detector (every valid sample, cheap) and
-/// puts the state into a one-slot mailbox; a worker computes the shape. If a newer state
-/// arrives before the worker took the previous one, the previous one is skipped and counted:
-/// the shape is always that of the newest state and no backlog builds up.
+/// puts the state into a bounded mailbox (`max_backlog` states, default 16 = 16 ms at 1 kHz); a
+/// worker computes the shapes in order. A burst is absorbed without loss; if the worker falls
+/// further behind, the oldest states are skipped and counted, so the backlog (and the latency)
+/// stays bounded.
 #include <geometry_msgs/msg/PoseStampedPubSubTypes.h>
 #include <visualization_msgs/msg/MarkerPubSubTypes.h>
 #include <wire_msgs/msg/ArmStatePubSubTypes.h>
@@ -92,7 +93,8 @@ class ShapeService final : public service::Service {
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>> params_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>> arm_sub_;
 
-  estimation::LatestMailbox<wire_msgs::msg::WireState> mailbox_;
+  std::unique_ptr<estimation::LatestMailbox<wire_msgs::msg::WireState>> mailbox_ =
+      std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(16);
   std::atomic<bool> stop_{false};
   std::thread thread_;
 

@@ -114,6 +114,16 @@ TEST(LatestMailbox, OverwritesAndCountsSkipped) {
   EXPECT_FALSE(box.take(std::chrono::milliseconds(1)).has_value());
 }
 
+TEST(LatestMailbox, BoundedBacklogKeepsTheNewestInOrder) {
+  LatestMailbox<int> box(3);
+  for (int i = 1; i <= 5; ++i) box.put(i);
+  EXPECT_EQ(box.skipped(), 2u);
+  EXPECT_EQ(box.take(std::chrono::milliseconds(0)), 3);
+  EXPECT_EQ(box.take(std::chrono::milliseconds(0)), 4);
+  EXPECT_EQ(box.take(std::chrono::milliseconds(0)), 5);
+  EXPECT_FALSE(box.take(std::chrono::milliseconds(0)).has_value());
+}
+
 TEST(LatestMailbox, WakesWorkerAndClose) {
   LatestMailbox<int> box;
   std::thread producer([&] {

@@ -11,4 +11,8 @@ if(TARGET ftwire_identification)
     SOURCES test_io.cpp
     DEPS ftwire::identification
     LABELS unit identification TIMEOUT 60)
+  ftwire_add_gtest(test_identification_excitation
+    SOURCES test_excitation.cpp
+    DEPS ftwire::identification
+    LABELS unit identification TIMEOUT 60)
 endif()

@@ -1,0 +1,15 @@
+ftwire_add_library(control
+  SOURCES
+    src/config.cpp
+    src/step_limits.cpp
+    src/control_law.cpp
+    src/wrench_averager.cpp
+    src/safety.cpp
+    src/feedback_gate.cpp
+    src/task.cpp
+    src/open_loop.cpp
+    src/controller.cpp
+    src/plant.cpp
+    src/driver.cpp
+    src/runner.cpp
+  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen)

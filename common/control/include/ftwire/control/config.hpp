@@ -1,0 +1,70 @@
+#pragma once
+/// @file Parameters of the closed-loop wire controller (thesis §4.1.3): gain, per-step limits,
+/// averaging, stop rule, workspace box and the safety prediction.
+///
+/// Every distance in A is the normalised metric of rod/metric.hpp (â = (τ·L/c2, f·L²/c2),
+/// dimensionless), the one planning and the tests use, so tolerances mean the same for every wire.
+#include <optional>
+#include <string>
+
+#include "ftwire/rod/wire_params.hpp"
+
+namespace ftwire::control {
+
+using geometry::Mat6;
+using geometry::Pose;
+using geometry::Vec3;
+using geometry::Vec6;
+
+/// Per-step limits on the gripper motion δb = (ω, v). A step over either limit is scaled as a
+/// whole (direction kept), so the controller never turns a commanded twist into another one.
+struct StepLimits {
+  double max_translation = 0.02;  ///< ‖v‖ bound per step, m (0.02 m ≈ L/40 for the 0.82 m wire)
+  double max_rotation = 0.10;     ///< ‖ω‖ bound per step, rad
+};
+
+/// Axis-aligned box in the base gripper's wire frame that the second gripper's origin (the
+/// translation of b) must stay in; a step whose target leaves it is refused (safety stop).
+struct WorkspaceBox {
+  bool enabled = true;
+  Vec3 min{-1.0, -1.0, -1.0};  ///< m, base wire frame
+  Vec3 max{1.0, 1.0, 1.0};     ///< m, base wire frame
+};
+
+/// How the safety check predicts the configuration a step leads to.
+enum class Prediction {
+  /// a_{i+1} ≈ ã_i + J⁻¹δb_i. With δb_i = s·K·J(a_t − ã_i) (s the limit scale) this is exactly
+  /// ã_i + s·K·(a_t − ã_i), so no inverse is formed (valid near the singular set, too). Cheap.
+  kLinear,
+  /// Shoot for the step's target Γ(ã_i)·exp(δb_i) from the linear prediction (rod::shoot):
+  /// the model's own equilibrium at the commanded pose. ~10× the cost of kLinear.
+  kShoot,
+};
+
+struct ControllerConfig {
+  double gain = 0.2;        ///< K in δb = K·J(ã)(a_g − ã); 0 < K < 2 (error × (1 − K) per step)
+  StepLimits limits;        ///< per-step bounds on δb
+  int samples = 5;          ///< n wire-state samples averaged into ã before each step
+  double tolerance = 0.02;  ///< ε: success when ‖a_g − ã‖ < ε (normalised A metric)
+  double waypoint_tolerance = 0.1;  ///< path tracking: advance when within this of a waypoint
+  int max_steps = 200;              ///< step budget (gripper commands) of one task
+  WorkspaceBox workspace;
+  bool check_stability = true;  ///< refuse a step whose predicted configuration is unstable
+  Prediction prediction = Prediction::kLinear;
+  int open_loop_points = 20;  ///< poses on the straight line of an open-loop task (≥ 2)
+
+  /// One line naming the first invalid field, or nothing.
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// Optional per-task overrides (a TaskRequest's gain / tolerance / max_steps; 0 = default).
+struct Overrides {
+  std::optional<double> gain;
+  std::optional<double> tolerance;
+  std::optional<int> max_steps;
+};
+
+/// The config with the overrides applied (not validated).
+ControllerConfig apply(const ControllerConfig& base, const Overrides& o);
+
+}  // namespace ftwire::control

@@ -1,0 +1,52 @@
+#include "ftwire/control/config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ftwire::control {
+namespace {
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+std::string num(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+}  // namespace
+
+std::optional<std::string> ControllerConfig::validate() const {
+  if (!(std::isfinite(gain) && gain > 0.0 && gain < 2.0)) {
+    return "gain K must be in (0, 2) (got " + num(gain) + ")";
+  }
+  if (!positive(limits.max_translation)) {
+    return "max step translation must be > 0 m (got " + num(limits.max_translation) + ")";
+  }
+  if (!positive(limits.max_rotation)) {
+    return "max step rotation must be > 0 rad (got " + num(limits.max_rotation) + ")";
+  }
+  if (samples < 1) return "samples must be >= 1 (got " + std::to_string(samples) + ")";
+  if (!positive(tolerance)) return "tolerance epsilon must be > 0 (got " + num(tolerance) + ")";
+  if (!positive(waypoint_tolerance)) {
+    return "waypoint tolerance must be > 0 (got " + num(waypoint_tolerance) + ")";
+  }
+  if (max_steps < 1) return "max steps must be >= 1 (got " + std::to_string(max_steps) + ")";
+  if (workspace.enabled) {
+    if (!workspace.min.allFinite() || !workspace.max.allFinite() ||
+        (workspace.min.array() >= workspace.max.array()).any()) {
+      return "workspace box needs finite min < max on every axis";
+    }
+  }
+  if (open_loop_points < 2) {
+    return "open-loop points must be >= 2 (got " + std::to_string(open_loop_points) + ")";
+  }
+  return std::nullopt;
+}
+
+ControllerConfig apply(const ControllerConfig& base, const Overrides& o) {
+  ControllerConfig c = base;
+  if (o.gain) c.gain = *o.gain;
+  if (o.tolerance) c.tolerance = *o.tolerance;
+  if (o.max_steps) c.max_steps = *o.max_steps;
+  return c;
+}
+
+}  // namespace ftwire::control

@@ -1,0 +1,178 @@
+#include "ftwire/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "ftwire/rod/metric.hpp"
+
+namespace ftwire::control {
+namespace {
+double clamp01(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0; }
+}  // namespace
+
+const char* to_string(Action a) {
+  switch (a) {
+    case Action::kMove:
+      return "move";
+    case Action::kSucceeded:
+      return "succeeded";
+    case Action::kStopped:
+      return "stopped";
+    case Action::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+std::string Decision::reason_text() const {
+  if (reason == StopReason::kNone) return {};
+  return Verdict{reason, detail}.text();
+}
+
+TaskController::TaskController(rod::WireParams model, ControllerConfig config)
+    : model_(std::move(model)), base_(config), effective_(config) {}
+
+std::optional<std::string> TaskController::start(const TaskSpec& task, const Pose& b0, const Vec6& a0) {
+  active_ = false;
+  if (auto e = model_.validate()) return "model parameters: " + *e;
+  if (auto e = validate(task, base_)) return *e;
+  if (!b0.matrix().allFinite()) return "start pose is not finite";
+  if (!a0.allFinite()) return "start wire state is not finite";
+  effective_ = apply(base_, task.overrides);
+  task_ = task;
+  steps_ = 0;
+  waypoint_ = 0;
+  initial_error_ = rod::distance(model_, task.final_goal(), a0);
+  waypoint_initial_error_ =
+      task.mode == Mode::kTrack ? rod::distance(model_, task.path.front(), a0) : initial_error_;
+  open_loop_ = {};
+  if (task.mode == Mode::kOpenLoop) {
+    std::vector<Vec6> states = task.path;
+    if (states.empty()) {
+      states = straight_line(a0, task.goal, effective_.open_loop_points);
+      states.erase(states.begin());  // the start itself: the gripper is there already
+    }
+    open_loop_ = plan_open_loop(model_, b0, a0, states, effective_.check_stability);
+    if (!open_loop_.ok) return "open loop: " + open_loop_.error;
+  }
+  last_ = Decision{};
+  active_ = true;
+  return std::nullopt;
+}
+
+Decision TaskController::finish(Decision d) {
+  active_ = false;
+  last_ = d;
+  return d;
+}
+
+Decision TaskController::update(const Pose& b, const Vec6& a_avg) {
+  if (!active_) return last_;
+  return task_.mode == Mode::kOpenLoop ? update_open(b, a_avg) : update_closed(b, a_avg);
+}
+
+Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
+  Decision d;
+  d.step = steps_;
+  if (!a.allFinite() || !b.matrix().allFinite()) {
+    d.action = Action::kFailed;
+    d.reason = StopReason::kModel;
+    d.detail = !a.allFinite() ? "averaged wire state is not finite" : "gripper pose is not finite";
+    d.error = NAN;
+    return finish(d);
+  }
+  const Vec6 goal = task_.final_goal();
+  d.error = rod::distance(model_, goal, a);
+  const std::size_t n = task_.mode == Mode::kTrack ? task_.path.size() : 1;
+  Vec6 target = goal;
+  if (task_.mode == Mode::kTrack) {
+    while (waypoint_ + 1 < n &&
+           rod::distance(model_, task_.path[waypoint_], a) < effective_.waypoint_tolerance) {
+      ++waypoint_;
+      waypoint_initial_error_ = rod::distance(model_, task_.path[waypoint_], a);
+    }
+    target = task_.path[waypoint_];
+  }
+  d.waypoint = static_cast<int>(waypoint_);
+  d.waypoint_error = rod::distance(model_, target, a);
+  const double within =
+      waypoint_initial_error_ > 0.0 ? 1.0 - d.waypoint_error / waypoint_initial_error_ : 1.0;
+  d.progress = (static_cast<double>(waypoint_) + clamp01(within)) / static_cast<double>(n);
+  const bool last_waypoint = waypoint_ + 1 >= n;
+  if (last_waypoint && d.error < effective_.tolerance) {
+    d.action = Action::kSucceeded;
+    d.progress = 1.0;
+    return finish(d);
+  }
+  if (steps_ >= effective_.max_steps) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "step budget of %d steps used up, error %.4g >= tolerance %.4g",
+                  effective_.max_steps, d.error, effective_.tolerance);
+    d.action = Action::kFailed;
+    d.reason = StopReason::kBudget;
+    d.detail = buf;
+    return finish(d);
+  }
+  const Step s = compute_step(model_, a, target, effective_.gain, effective_.limits);
+  if (!s.ok) {
+    d.action = Action::kFailed;
+    d.reason = StopReason::kModel;
+    d.detail = s.error;
+    return finish(d);
+  }
+  d.twist = s.twist;
+  d.scale = s.scale;
+  d.target = next_pose(b, s.twist);
+  Verdict v = check_workspace(effective_.workspace, d.target);
+  if (v.ok() && effective_.check_stability) v = check_predicted_stability(model_, s, effective_.prediction);
+  if (!v.ok()) {
+    d.action = Action::kStopped;
+    d.reason = v.reason;
+    d.detail = v.detail;
+    return finish(d);
+  }
+  ++steps_;
+  d.step = steps_;
+  d.action = Action::kMove;
+  last_ = d;
+  return d;
+}
+
+Decision TaskController::update_open(const Pose& b, const Vec6& a) {
+  Decision d;
+  d.step = steps_;
+  d.error = a.allFinite() ? rod::distance(model_, task_.final_goal(), a) : NAN;
+  const std::size_t n = open_loop_.poses.size();
+  d.waypoint = static_cast<int>(std::min(waypoint_, n == 0 ? 0 : n - 1));
+  d.progress = n == 0 ? 1.0 : static_cast<double>(waypoint_) / static_cast<double>(n);
+  if (waypoint_ >= n) {
+    d.action = Action::kSucceeded;
+    d.progress = 1.0;
+    d.target = b;
+    return finish(d);
+  }
+  if (steps_ >= effective_.max_steps) {
+    d.action = Action::kFailed;
+    d.reason = StopReason::kBudget;
+    d.detail = "step budget of " + std::to_string(effective_.max_steps) + " steps is shorter than the " +
+               std::to_string(n) + " open-loop poses";
+    return finish(d);
+  }
+  d.target = open_loop_.poses[waypoint_];
+  const Verdict v = check_workspace(effective_.workspace, d.target);
+  if (!v.ok()) {
+    d.action = Action::kStopped;
+    d.reason = v.reason;
+    d.detail = v.detail;
+    return finish(d);
+  }
+  ++waypoint_;
+  ++steps_;
+  d.step = steps_;
+  d.action = Action::kMove;
+  last_ = d;
+  return d;
+}
+
+}  // namespace ftwire::control

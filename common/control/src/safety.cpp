@@ -1,0 +1,89 @@
+#include "ftwire/control/safety.hpp"
+
+#include <cstdio>
+
+#include "ftwire/geometry/se3.hpp"
+#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/shooting.hpp"
+
+namespace ftwire::control {
+
+const char* to_string(StopReason r) {
+  switch (r) {
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kStopRequest:
+      return "stop";
+    case StopReason::kCollision:
+      return "collision";
+    case StopReason::kSnap:
+      return "snap";
+    case StopReason::kStale:
+      return "stale";
+    case StopReason::kUnstable:
+      return "unstable";
+    case StopReason::kWorkspace:
+      return "workspace";
+    case StopReason::kBudget:
+      return "budget";
+    case StopReason::kModel:
+      return "model";
+    case StopReason::kDriver:
+      return "driver";
+    case StopReason::kPreempted:
+      return "preempted";
+    case StopReason::kBadInput:
+      return "bad input";
+  }
+  return "?";
+}
+
+std::string Verdict::text() const {
+  if (ok()) return {};
+  return detail.empty() ? std::string(to_string(reason)) : std::string(to_string(reason)) + ": " + detail;
+}
+
+Verdict check_workspace(const WorkspaceBox& box, const Pose& target) {
+  if (!target.matrix().allFinite()) return {StopReason::kWorkspace, "target pose is not finite"};
+  if (!box.enabled) return {};
+  const Vec3 p = target.translation();
+  static const char* const kAxis[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    if (p(i) < box.min(i) || p(i) > box.max(i)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "target %s = %.4f m outside [%.4f, %.4f] m (base wire frame)", kAxis[i],
+                    p(i), box.min(i), box.max(i));
+      return {StopReason::kWorkspace, buf};
+    }
+  }
+  return {};
+}
+
+Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how) {
+  Vec6 a = step.predicted_a;
+  if (how == Prediction::kShoot) {
+    const Pose target = step.model_pose * geometry::exp_se3(step.twist);
+    const rod::ShootResult sr = rod::shoot(p, target, step.predicted_a);
+    if (!sr.converged) {
+      return {StopReason::kUnstable, "no model equilibrium at the step's target (" + sr.error + ")"};
+    }
+    a = sr.a;
+  }
+  rod::ForwardOptions fo;
+  fo.points = 2;
+  fo.stability = true;
+  fo.self_intersection = false;
+  const rod::ForwardResult fr = rod::forward(p, a, fo);
+  if (!fr.ok) return {StopReason::kUnstable, "model fails at the predicted state: " + fr.error};
+  if (fr.singular) return {StopReason::kUnstable, "predicted state is in the singular set"};
+  if (!fr.stable) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)",
+                  fr.conjugate_points.empty() ? 0.0 : fr.conjugate_points.front(), p.L);
+    return {StopReason::kUnstable, buf};
+  }
+  return {};
+}
+
+}  // namespace ftwire::control

@@ -1,0 +1,68 @@
+#include "arm_config.hpp"
+
+namespace ftwire::arm {
+
+ArmConfig read_arm_config(const config::Config& s) {
+  s.allow_only({"gain",
+                "tolerance",
+                "waypoint_tolerance",
+                "max_steps",
+                "samples",
+                "max_step_translation",
+                "max_step_rotation",
+                "workspace_min",
+                "workspace_max",
+                "workspace_enabled",
+                "check_stability",
+                "prediction",
+                "open_loop_points",
+                "stale_timeout",
+                "settle_timeout",
+                "start_timeout",
+                "linear_speed",
+                "angular_speed",
+                "wire_c",
+                "wire_length"});
+  ArmConfig c;
+  auto& k = c.controller;
+  k.gain = s.number("gain", k.gain, 1e-6, 1.999);
+  k.tolerance = s.number("tolerance", k.tolerance, 1e-9, 100.0);
+  k.waypoint_tolerance = s.number("waypoint_tolerance", k.waypoint_tolerance, 1e-9, 100.0);
+  k.max_steps = static_cast<int>(s.number("max_steps", k.max_steps, 1, 1e6));
+  k.samples = static_cast<int>(s.number("samples", k.samples, 1, 10000));
+  k.limits.max_translation = s.number("max_step_translation", k.limits.max_translation, 1e-6, 1.0);
+  k.limits.max_rotation = s.number("max_step_rotation", k.limits.max_rotation, 1e-6, 3.14159);
+  k.workspace.enabled = s.get<bool>("workspace_enabled", k.workspace.enabled);
+  const auto lo =
+      s.numbers("workspace_min", 3, {k.workspace.min.x(), k.workspace.min.y(), k.workspace.min.z()});
+  const auto hi =
+      s.numbers("workspace_max", 3, {k.workspace.max.x(), k.workspace.max.y(), k.workspace.max.z()});
+  k.workspace.min = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+  k.workspace.max = Eigen::Vector3d(hi[0], hi[1], hi[2]);
+  if ((k.workspace.min.array() >= k.workspace.max.array()).any()) {
+    throw s.error("workspace_max", "must exceed workspace_min on every axis");
+  }
+  k.check_stability = s.get<bool>("check_stability", k.check_stability);
+  const auto pred = s.get<std::string>("prediction", "linear");
+  if (pred == "linear") {
+    k.prediction = control::Prediction::kLinear;
+  } else if (pred == "shoot") {
+    k.prediction = control::Prediction::kShoot;
+  } else {
+    throw s.error("prediction", "must be 'linear' or 'shoot' (got '" + pred + "')");
+  }
+  k.open_loop_points = static_cast<int>(s.number("open_loop_points", k.open_loop_points, 2, 10000));
+  c.stale_timeout_s = s.number("stale_timeout", c.stale_timeout_s, 0.01, 60.0);
+  c.settle_timeout_s = s.number("settle_timeout", c.settle_timeout_s, 0.01, 600.0);
+  c.start_timeout_s = s.number("start_timeout", c.start_timeout_s, 0.01, 600.0);
+  c.linear_speed = s.number("linear_speed", c.linear_speed, 0.0, 10.0);
+  c.angular_speed = s.number("angular_speed", c.angular_speed, 0.0, 100.0);
+  const auto wc = s.numbers("wire_c", 3, {c.wire.c(0), c.wire.c(1), c.wire.c(2)});
+  c.wire.c = Eigen::Vector3d(wc[0], wc[1], wc[2]);
+  c.wire.L = s.number("wire_length", c.wire.L, 1e-3, 100.0);
+  if (auto e = c.wire.validate()) throw s.error("wire_c", *e);
+  if (auto e = k.validate()) throw s.error("gain", *e);
+  return c;
+}
+
+}  // namespace ftwire::arm

@@ -1,0 +1,23 @@
+#pragma once
+/// @file Configuration of ftwire-arm (section `ftwire-arm:` of the YAML file). Keys, defaults
+/// and units are listed in services/arm/README.md; every key is optional.
+#include "ftwire/config/config.hpp"
+#include "ftwire/control/config.hpp"
+#include "ftwire/rod/wire_params.hpp"
+
+namespace ftwire::arm {
+
+struct ArmConfig {
+  control::ControllerConfig controller;  ///< gain, limits, averaging, ε, budget, workspace, prediction
+  double stale_timeout_s = 0.5;          ///< no valid WireState for this long during a task → stop "stale"
+  double settle_timeout_s = 10.0;        ///< a command not settled (ArmState) within this → fail "driver"
+  double start_timeout_s = 5.0;          ///< no ArmState at all within this after a request → fail "driver"
+  double linear_speed = 0.0;             ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
+  double angular_speed = 0.0;            ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
+  rod::WireParams wire;                  ///< model η until a WireParams sample arrives (latched topic)
+};
+
+/// Reads and checks the section; throws config::ConfigError naming the key and the file.
+ArmConfig read_arm_config(const config::Config& section);
+
+}  // namespace ftwire::arm

@@ -1,0 +1,46 @@
+#include "dds_driver.hpp"
+
+#include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/time.hpp"
+#include "ftwire/dds/topics.hpp"
+
+namespace ftwire::arm {
+
+DdsArmDriver::DdsArmDriver(std::shared_ptr<dds::Participant> participant, double linear_speed,
+                           double angular_speed,
+                           std::function<void(const wire_msgs::msg::ArmState&)> on_state)
+    : linear_speed_(linear_speed),
+      angular_speed_(angular_speed),
+      on_state_(std::move(on_state)),
+      commands_(participant, dds::topics::kGripperCommand, dds::Role::kCommand),
+      states_(participant, dds::topics::kArmState, dds::Role::kSensorStream,
+              [this](const wire_msgs::msg::ArmState& m, const dds::SampleMeta&) {
+                control::DriverState s;
+                s.b = dds::from_msg(m.b());
+                s.moving = m.moving();
+                s.last_command_id = m.last_command_id();
+                s.status = m.status();
+                {
+                  std::lock_guard lock(mutex_);
+                  state_ = s;
+                }
+                if (on_state_) on_state_(m);
+              }) {}
+
+bool DdsArmDriver::send(const control::Pose& target, std::uint64_t command_id) {
+  wire_msgs::msg::GripperCommand cmd;
+  cmd.header().stamp(dds::to_msg_time(dds::now_ns()));
+  cmd.header().frame_id("base_wire");
+  cmd.request_id(command_id);
+  cmd.target(dds::to_msg(target));
+  cmd.max_linear_speed(linear_speed_);
+  cmd.max_angular_speed(angular_speed_);
+  return commands_.publish(cmd);
+}
+
+std::optional<control::DriverState> DdsArmDriver::state() const {
+  std::lock_guard lock(mutex_);
+  return state_;
+}
+
+}  // namespace ftwire::arm

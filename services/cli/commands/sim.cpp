@@ -1,0 +1,172 @@
+/// `ftwire sim equilibrium`: the simulator's gravity-loaded wire on JSON lines (stdin → stdout,
+/// in order). In: {"preset": name | "c": [3], "L": m, "rho_a": kg/m, "u_rest": [3] (optional),
+/// "gravity": [3] (world, m/s², default (0, 0, −9.80665)), "base": 4×4 world pose of the base
+/// wire frame (default identity), "b": 4×4 tip pose in the base wire frame, "seed": [6]
+/// (optional, base frame), "points": m (default 50)}; preset values are overridden by explicit
+/// keys. Out: {"a": [6] (base frame, wrench on the base gripper, torque first), "points":
+/// [[x, y, z]…] (m points, base frame, t_k = k·L/(m−1)), "stable": bool, "residual": x}. Without
+/// a seed the solve starts from the gravity-free solution (common/sim equilibrium.hpp,
+/// solve_cold). A bad line is answered by {"error": "..."} and makes the exit code 2 once all
+/// lines are answered.
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "command_registry.hpp"
+#include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/presets.hpp"
+
+namespace ftwire::cli {
+namespace {
+
+using nlohmann::json;
+using sim::Mat4;
+using sim::Pose;
+using sim::Vec3;
+using sim::Vec6;
+
+double number(const json& j, const std::string& what) {
+  if (!j.is_number()) throw std::invalid_argument("\"" + what + "\" must be a number");
+  const double x = j.get<double>();
+  if (!std::isfinite(x)) throw std::invalid_argument("\"" + what + "\" must be finite");
+  return x;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> vec(const json& in, const char* key) {
+  const json& j = in.at(key);
+  if (!j.is_array() || j.size() != N)
+    throw std::invalid_argument(std::string("\"") + key + "\" must be an array of " + std::to_string(N) +
+                                " numbers");
+  Eigen::Matrix<double, N, 1> v;
+  for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], key);
+  return v;
+}
+
+Pose pose(const json& in, const char* key) {
+  const json& j = in.at(key);
+  if (!j.is_array() || j.size() != 4)
+    throw std::invalid_argument(std::string("\"") + key + "\" must be a 4x4 matrix (array of 4 rows)");
+  Mat4 T;
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!j[i].is_array() || j[i].size() != 4)
+      throw std::invalid_argument(std::string("\"") + key + "\" must be a 4x4 matrix (array of 4 rows)");
+    for (std::size_t k = 0; k < 4; ++k)
+      T(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = number(j[i][k], key);
+  }
+  const sim::Mat3 R = T.topLeftCorner<3, 3>();
+  if ((R.transpose() * R - sim::Mat3::Identity()).norm() > 1e-6 || R.determinant() < 0.0 ||
+      (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+    throw std::invalid_argument(std::string("\"") + key + "\" is not a rigid transform");
+  Pose P = Pose::Identity();
+  P.matrix() = T;
+  return P;
+}
+
+sim::Wire wire(const json& in) {
+  sim::Wire w;
+  w.rho_a = -1.0;  // must come from the preset or the line
+  if (in.contains("preset")) {
+    if (!in.at("preset").is_string()) throw std::invalid_argument("\"preset\" must be a string");
+    w = sim::preset(in.at("preset").get<std::string>());
+  } else {
+    for (const char* k : {"c", "L", "rho_a"})
+      if (!in.contains(k))
+        throw std::invalid_argument(std::string("missing \"") + k + "\" (or give \"preset\")");
+  }
+  if (in.contains("c")) w.c = vec<3>(in, "c");
+  if (in.contains("L")) w.L = number(in.at("L"), "L");
+  if (in.contains("rho_a")) w.rho_a = number(in.at("rho_a"), "rho_a");
+  if (in.contains("u_rest")) w.u_rest = vec<3>(in, "u_rest");
+  if (in.contains("radius")) w.radius = number(in.at("radius"), "radius");
+  if (auto e = w.validate()) throw std::invalid_argument(*e);
+  return w;
+}
+
+json equilibrium(const json& in) {
+  static const char* known[] = {"preset",  "c",    "L", "rho_a", "u_rest", "radius",
+                                "gravity", "base", "b", "seed",  "points"};
+  for (const auto& [k, v] : in.items()) {
+    bool ok = false;
+    for (const char* n : known) ok = ok || k == n;
+    if (!ok) throw std::invalid_argument("unknown key \"" + k + "\"");
+  }
+  const sim::Wire w = wire(in);
+  const Vec3 g_world =
+      in.contains("gravity") ? Vec3(vec<3>(in, "gravity")) : Vec3(0, 0, -sim::kStandardGravity);
+  const Pose base = in.contains("base") ? pose(in, "base") : Pose::Identity();
+  if (!in.contains("b")) throw std::invalid_argument("missing \"b\"");
+  const Pose b = pose(in, "b");
+  int m = 50;
+  if (in.contains("points")) {
+    const json& p = in.at("points");
+    if (!p.is_number_integer() || p.get<long>() < 2 || p.get<long>() > 100000)
+      throw std::invalid_argument("\"points\" must be an integer in [2, 100000]");
+    m = p.get<int>();
+  }
+  if (b.translation().norm() > w.L)
+    throw std::invalid_argument("\"b\" is farther from the base than the wire length");
+  const Vec3 g = sim::gravity_in_base(base, g_world);
+  sim::Equilibrium e;
+  if (in.contains("seed")) {
+    const Vec6 seed = vec<6>(in, "seed");
+    e = sim::solve_equilibrium(w, g, b, seed);
+    if (!e.converged) {  // fall back: gravity homotopy from the gravity-free solution near the seed
+      const sim::Equilibrium f = sim::solve_equilibrium(w, Vec3::Zero(), b, seed);
+      if (f.converged) e = sim::add_gravity(w, g, b, f.a);
+    }
+  } else {
+    e = sim::solve_cold(w, g, b);
+  }
+  if (!e.converged) throw std::runtime_error("no equilibrium found: " + e.error);
+  sim::RodOptions o;
+  o.points = m;
+  const sim::RodResult r = sim::integrate_rod(w, g, e.a, o);
+  if (!r.ok) throw std::runtime_error(r.error);
+  json out;
+  out["a"] = json::array();
+  for (int i = 0; i < 6; ++i) out["a"].push_back(e.a(i));
+  out["points"] = json::array();
+  for (const Vec3& p : r.points) out["points"].push_back({p(0), p(1), p(2)});
+  out["stable"] = r.stability.stable;
+  out["residual"] = sim::pose_residual(w, b, r.tip);
+  return out;
+}
+
+int run_lines() {
+  std::string line;
+  bool any_error = false;
+  while (std::getline(std::cin, line)) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    json out;
+    try {
+      const json in = json::parse(line);
+      if (!in.is_object()) throw std::invalid_argument("each line must be a JSON object");
+      out = equilibrium(in);
+    } catch (const json::exception& e) {
+      out = json{{"error", std::string("bad JSON: ") + e.what()}};
+      any_error = true;
+    } catch (const std::exception& e) {
+      out = json{{"error", e.what()}};
+      any_error = true;
+    }
+    std::cout << out.dump() << '\n' << std::flush;
+  }
+  return any_error ? 2 : 0;
+}
+
+std::function<int()> setup_sim(CLI::App& app) {
+  app.description(
+      "Simulated world (gravity-loaded wire) on JSON lines: equilibrium (schema: common/sim/README.md)");
+  app.require_subcommand(1);
+  auto* eq = app.add_subcommand("equilibrium", "tip pose b (+ wire, gravity, base) -> a, shape, stability");
+  return [eq]() -> int { return eq->parsed() ? run_lines() : 1; };
+}
+
+}  // namespace
+
+FTWIRE_COMMAND("sim", setup_sim);
+
+}  // namespace ftwire::cli

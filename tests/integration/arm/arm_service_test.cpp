@@ -1,0 +1,429 @@
+/// ftwire-arm as a child process over real DDS, with this test process as the simulator: an
+/// exact-model arm and wire (GripperCommand in; ArmState, WireState by rod::shoot, Events out).
+/// Checks goal reach, each safety stop by its cause, STOP, bad configuration and SIGTERM.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <wire_msgs/msg/ArmStatePubSubTypes.h>
+#include <wire_msgs/msg/EventPubSubTypes.h>
+#include <wire_msgs/msg/GripperCommandPubSubTypes.h>
+#include <wire_msgs/msg/TaskRequestPubSubTypes.h>
+#include <wire_msgs/msg/TaskStatusPubSubTypes.h>
+#include <wire_msgs/msg/WireStatePubSubTypes.h>
+
+#include <algorithm>
+#include <atomic>
+#include <fstream>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/request_reply.hpp"
+#include "ftwire/dds/time.hpp"
+#include "ftwire/dds/topics.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/rod/shooting.hpp"
+#include "ftwire/test/child_process.hpp"
+#include "ftwire/test/domains.hpp"
+
+namespace ftwire::test {
+namespace {
+using namespace std::chrono_literals;
+using geometry::Pose;
+using geometry::Vec6;
+namespace C = wire_msgs::msg::TaskRequest_Constants;
+namespace S = wire_msgs::msg::TaskStatus_Constants;
+using Requester = dds::Requester<wire_msgs::msg::TaskRequestPubSubType, wire_msgs::msg::TaskStatusPubSubType>;
+
+const rod::WireParams kWire{};  // Nitinol 2 mm, L = 0.82 m: both the plant and ftwire-arm's default model
+
+Vec6 from_hat(double t1, double t2, double t3, double f1, double f2, double f3) {
+  return rod::denormalise(kWire, (Vec6() << t1, t2, t3, f1, f2, f3).finished());
+}
+const Vec6 kStart = from_hat(0.2, 1.0, -0.5, 1.0, 3.0, -2.0);
+const Vec6 kGoal = from_hat(-0.5, 0.5, 0.5, -2.0, 4.0, 1.0);  // straight line from kStart stable
+
+/// The simulator: executes a command after `motion` (moving = true meanwhile), the wire follows
+/// by shooting from the previous equilibrium. WireState at 100 Hz, ArmState at 50 Hz.
+class Sim {
+ public:
+  explicit Sim(std::shared_ptr<dds::Participant> p)
+      : a_(kStart),
+        arm_(p, dds::topics::kArmState, dds::Role::kSensorStream),
+        wire_(p, dds::topics::kWireState, dds::Role::kSensorStream),
+        events_(p, dds::topics::kEvents, dds::Role::kReliable),
+        commands_(
+            p, dds::topics::kGripperCommand, dds::Role::kCommand,
+            [this](const wire_msgs::msg::GripperCommand& c, const dds::SampleMeta&) { on_command(c); }) {
+    rod::ForwardOptions fo;
+    fo.points = 2;
+    b_ = rod::forward(kWire, a_, fo).tip;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Sim() {
+    quit_ = true;
+    thread_.join();
+  }
+  /// Called (on the middleware thread) with the count of commands received, after each one.
+  void on_command_count(std::function<void(int)> f) {
+    std::lock_guard lock(mutex_);
+    hook_ = std::move(f);
+  }
+  void publish_wire(bool on) { wire_on_ = on; }
+  void collision() {
+    wire_msgs::msg::Event e;
+    e.header().stamp(dds::to_msg_time(dds::now_ns()));
+    e.kind(wire_msgs::msg::Event_Constants::COLLISION);
+    e.source("test-sim");
+    e.text("wire touched box 'table'");
+    events_.publish(e);
+  }
+  int commands() const { return count_.load(); }
+  Vec6 a() const {
+    std::lock_guard lock(mutex_);
+    return a_;
+  }
+  Pose b() const {
+    std::lock_guard lock(mutex_);
+    return b_;
+  }
+  Pose last_target() const {
+    std::lock_guard lock(mutex_);
+    return last_target_;
+  }
+  bool wait_for_commands(int n, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (commands() < n) {
+      if (std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(2ms);
+    }
+    return true;
+  }
+
+ private:
+  void on_command(const wire_msgs::msg::GripperCommand& c) {
+    std::function<void(int)> hook;
+    int n = 0;
+    {
+      std::lock_guard lock(mutex_);
+      pending_id_ = c.request_id();
+      last_target_ = dds::from_msg(c.target());
+      due_ = std::chrono::steady_clock::now() + 20ms;
+      moving_ = true;
+      n = ++count_;
+      hook = hook_;
+    }
+    publish_arm();
+    if (hook) hook(n);
+  }
+  void publish_arm() {
+    wire_msgs::msg::ArmState s;
+    {
+      std::lock_guard lock(mutex_);
+      s.header().stamp(dds::to_msg_time(dds::now_ns()));
+      s.b(dds::to_msg(b_));
+      s.moving(moving_);
+      s.last_command_id(last_id_);
+      s.status(status_);
+    }
+    arm_.publish(s);
+  }
+  void run() {
+    auto next_wire = std::chrono::steady_clock::now();
+    auto next_arm = next_wire;
+    std::uint64_t seq = 0;
+    while (!quit_) {
+      const auto now = std::chrono::steady_clock::now();
+      bool arrived = false;
+      {
+        std::lock_guard lock(mutex_);
+        if (moving_ && now >= due_) {
+          const auto r = rod::shoot(kWire, last_target_, a_);
+          if (r.converged) {
+            a_ = r.a;
+            b_ = last_target_;
+            status_ = "ok";
+          } else {
+            status_ = "no equilibrium";
+          }
+          last_id_ = pending_id_;
+          moving_ = false;
+          arrived = true;
+        }
+      }
+      if (arrived || now >= next_arm) {
+        publish_arm();
+        next_arm = now + 20ms;
+      }
+      if (now >= next_wire) {
+        if (wire_on_) {
+          wire_msgs::msg::WireState w;
+          w.header().stamp(dds::to_msg_time(dds::now_ns()));
+          w.a(dds::to_array(a()));
+          w.source("test-sim");
+          w.seq(++seq);
+          wire_.publish(w);
+        }
+        next_wire = now + 10ms;
+      }
+      std::this_thread::sleep_for(2ms);
+    }
+  }
+
+  mutable std::mutex mutex_;
+  Vec6 a_;
+  Pose b_ = Pose::Identity();
+  Pose last_target_ = Pose::Identity();
+  bool moving_ = false;
+  std::uint64_t pending_id_ = 0;
+  std::uint64_t last_id_ = 0;
+  std::string status_ = "ok";
+  std::chrono::steady_clock::time_point due_;
+  std::function<void(int)> hook_;
+  std::atomic<int> count_{0};
+  std::atomic<bool> wire_on_{true};
+  std::atomic<bool> quit_{false};
+  dds::Publisher<wire_msgs::msg::ArmStatePubSubType> arm_;
+  dds::Publisher<wire_msgs::msg::WireStatePubSubType> wire_;
+  dds::Publisher<wire_msgs::msg::EventPubSubType> events_;
+  dds::Subscriber<wire_msgs::msg::GripperCommandPubSubType> commands_;
+  std::thread thread_;
+};
+
+std::shared_ptr<dds::Participant> participant() {
+  dds::ParticipantConfig pc;
+  pc.domain_id = domain::kArm;
+  pc.name = "arm-test-sim";
+  std::string error;
+  auto p = dds::Participant::create(pc, &error);
+  if (!p) throw std::runtime_error(error);
+  return p;
+}
+
+std::string write_config(const std::string& arm_section) {
+  const std::string path = temp_dir("arm") + "/arm.yaml";
+  std::ofstream(path) << "dds:\n  domain_id: " << domain::kArm << "\nftwire-arm:\n" << arm_section;
+  return path;
+}
+
+/// The service, the simulator and a client, all matched.
+struct Rig {
+  explicit Rig(const std::string& arm_section = "  stale_timeout: 0.5\n")
+      : p(participant()),
+        sim(p),
+        arm({binary("ftwire-arm"), "--config", write_config(arm_section)}),
+        client(p, dds::topics::kTaskRequest, dds::topics::kTaskStatus, "arm-test", dds::Role::kCommand) {}
+  /// Our endpoints matched ftwire-arm's, and a moment for its side to match ours (its status
+  /// writer must know our reader, or the first, volatile statuses are not delivered).
+  bool ready() {
+    if (!client.wait_for_peer(15s)) return false;
+    std::this_thread::sleep_for(500ms);
+    return true;
+  }
+  std::shared_ptr<dds::Participant> p;
+  Sim sim;
+  ChildProcess arm;
+  Requester client;
+};
+
+wire_msgs::msg::TaskRequest goto_request(const Vec6& goal) {
+  wire_msgs::msg::TaskRequest r;
+  r.kind(C::GOTO);
+  r.goal_wrench(dds::to_array(goal));
+  return r;
+}
+
+bool terminal(const wire_msgs::msg::TaskStatus& s) {
+  return s.state() == S::SUCCEEDED || s.state() == S::STOPPED || s.state() == S::FAILED ||
+         s.state() == S::REJECTED;
+}
+
+/// Runs a request to its terminal status, recording every status.
+std::optional<wire_msgs::msg::TaskStatus> run(Requester& client, const wire_msgs::msg::TaskRequest& r,
+                                              std::vector<wire_msgs::msg::TaskStatus>* seen = nullptr,
+                                              std::chrono::milliseconds timeout = 40s) {
+  std::mutex m;
+  return client.call(r, timeout, terminal, [&](const wire_msgs::msg::TaskStatus& s) {
+    std::lock_guard lock(m);
+    if (seen != nullptr) seen->push_back(s);
+  });
+}
+
+TEST(ArmService, GotoReachesTheGoalThenStopsOnSigterm) {
+  Rig rig;
+  ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+  std::vector<wire_msgs::msg::TaskStatus> seen;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto done = run(rig.client, goto_request(kGoal), &seen);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::SUCCEEDED) << done->reason();
+  EXPECT_LT(done->error(), 0.02);
+  EXPECT_EQ(done->client(), rig.client.client());
+  EXPECT_LT(rod::distance(kWire, rig.sim.a(), kGoal), 0.02) << "the simulated wire is at the goal";
+  EXPECT_GT(done->step(), 3u);
+  EXPECT_EQ(static_cast<int>(done->step()), rig.sim.commands());
+  ASSERT_GE(seen.size(), 3u);
+  EXPECT_EQ(seen.front().state(), S::ACCEPTED);
+  int running = 0;
+  for (const auto& s : seen) running += s.state() == S::RUNNING ? 1 : 0;
+  EXPECT_GE(running, 3);
+  std::printf("[ measured ] DDS goal reach: %u steps, %.2f s, final error %.4f\n", done->step(), seconds,
+              done->error());
+
+  // A bad request is rejected with the reason, nothing moves.
+  const int before = rig.sim.commands();
+  const auto bad = run(rig.client, goto_request(Vec6::Constant(NAN)));
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->state(), S::REJECTED);
+  EXPECT_NE(bad->reason().find("not finite"), std::string::npos) << bad->reason();
+  auto neg = goto_request(kStart);
+  neg.gain(-0.5);
+  const auto bad_gain = run(rig.client, neg);
+  ASSERT_TRUE(bad_gain);
+  EXPECT_EQ(bad_gain->state(), S::REJECTED);
+  EXPECT_NE(bad_gain->reason().find("gain"), std::string::npos) << bad_gain->reason();
+  EXPECT_EQ(rig.sim.commands(), before);
+
+  rig.arm.signal(SIGTERM);
+  EXPECT_EQ(rig.arm.wait(10s), 0) << rig.arm.stderr_text();
+}
+
+TEST(ArmService, CollisionEventMidTaskStopsAndHolds) {
+  Rig rig;
+  ASSERT_TRUE(rig.ready());
+  rig.sim.on_command_count([&](int n) {
+    if (n == 3) rig.sim.collision();
+  });
+  const auto done = run(rig.client, goto_request(kGoal));
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::STOPPED);
+  EXPECT_EQ(done->reason().rfind("collision", 0), 0u) << done->reason();
+  EXPECT_NE(done->reason().find("table"), std::string::npos) << done->reason();
+  ASSERT_TRUE(rig.sim.wait_for_commands(4, 2s));
+  std::this_thread::sleep_for(100ms);
+  EXPECT_LE(rig.sim.commands(), 5) << "no further steps after the collision";
+  // The last command holds the pose the arm was at.
+  EXPECT_LT((rig.sim.last_target().matrix() - rig.sim.b().matrix()).norm(), 1e-9);
+  EXPECT_GT(rod::distance(kWire, rig.sim.a(), kGoal), 0.1);
+}
+
+TEST(ArmService, StaleWireStateStops) {
+  Rig rig("  stale_timeout: 0.4\n");
+  ASSERT_TRUE(rig.ready());
+  std::atomic<std::int64_t> cut_ns{0};
+  rig.sim.on_command_count([&](int n) {
+    if (n == 3) {
+      rig.sim.publish_wire(false);
+      cut_ns = dds::now_ns();
+    }
+  });
+  const auto done = run(rig.client, goto_request(kGoal));
+  const std::int64_t end_ns = dds::now_ns();
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::STOPPED);
+  EXPECT_EQ(done->reason().rfind("stale", 0), 0u) << done->reason();
+  ASSERT_GT(cut_ns.load(), 0);
+  const double after = static_cast<double>(end_ns - cut_ns.load()) * 1e-9;
+  EXPECT_GT(after, 0.3);
+  EXPECT_LT(after, 2.0) << "stopped within the timeout plus latency";
+}
+
+TEST(ArmService, StopRequestHaltsAtOnce) {
+  Rig rig;
+  ASSERT_TRUE(rig.ready());
+  Requester stopper(rig.p, dds::topics::kTaskRequest, dds::topics::kTaskStatus, "arm-test-stop",
+                    dds::Role::kCommand);
+  ASSERT_TRUE(stopper.wait_for_peer(15s));
+  std::this_thread::sleep_for(500ms);
+  std::vector<wire_msgs::msg::TaskStatus> seen;
+  auto task = std::async(std::launch::async, [&] { return run(rig.client, goto_request(kGoal), &seen); });
+  ASSERT_TRUE(rig.sim.wait_for_commands(3, 20s)) << rig.arm.stderr_text();
+  const auto t_stop = std::chrono::steady_clock::now();
+  wire_msgs::msg::TaskRequest stop;
+  stop.kind(C::STOP);
+  const auto stop_reply = stopper.call(stop, 5s, terminal);
+  ASSERT_EQ(task.wait_for(5s), std::future_status::ready);
+  const auto done = task.get();
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stop).count();
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->state(), S::STOPPED);
+  EXPECT_EQ(done->reason().rfind("stop", 0), 0u) << done->reason();
+  ASSERT_TRUE(stop_reply);
+  EXPECT_EQ(stop_reply->state(), S::SUCCEEDED) << stop_reply->reason();
+  EXPECT_LT(latency, 1.0);
+  std::this_thread::sleep_for(100ms);  // the hold travels on another topic than the status
+  const int n = rig.sim.commands();
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(rig.sim.commands(), n) << "nothing is sent after the hold";
+  EXPECT_LT((rig.sim.last_target().matrix() - rig.sim.b().matrix()).norm(), 1e-9) << "the last command holds";
+  std::printf("[ measured ] STOP to STOPPED: %.0f ms\n", latency * 1e3);
+}
+
+TEST(ArmService, BadConfigurationIsOneLineAndExitCode2) {
+  for (const std::string section : {"  gain: -1\n", "  prediction: magic\n", "  gian: 0.3\n",
+                                    "  workspace_min: [0, 0, 0]\n  workspace_max: [0, 1, 1]\n"}) {
+    ChildProcess p({binary("ftwire-arm"), "--config", write_config(section)});
+    const auto rc = p.wait(20s);
+    ASSERT_TRUE(rc) << section;
+    EXPECT_EQ(*rc, 2) << section;
+    const std::string err = p.stderr_text();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("ftwire-arm."), std::string::npos) << err;
+  }
+}
+
+std::string csv(const Vec6& a) {
+  std::ostringstream s;
+  s.precision(17);
+  for (int i = 0; i < 6; ++i) s << (i > 0 ? "," : "") << a(i);
+  return s.str();
+}
+
+TEST(ArmService, CliGotoTrackAndStop) {
+  if (!std::ifstream(binary("ftwire")).good()) GTEST_SKIP() << "ftwire CLI not built";
+  Rig rig;
+  ASSERT_TRUE(rig.ready());
+  const std::string dom = std::to_string(domain::kArm);
+  const Vec6 mid = 0.5 * (kStart + kGoal);
+  {
+    ChildProcess cli({binary("ftwire"), "goto", "--wrench", csv(mid), "--domain", dom});
+    ASSERT_EQ(cli.wait(40s), 0) << cli.stdout_text() << cli.stderr_text();
+    EXPECT_NE(cli.stdout_text().find("running"), std::string::npos) << cli.stdout_text();
+    EXPECT_NE(cli.stdout_text().find("succeeded: error"), std::string::npos) << cli.stdout_text();
+    EXPECT_LT(rod::distance(kWire, rig.sim.a(), mid), 0.02);
+  }
+  {
+    const std::string plan = temp_dir("arm-plan") + "/plan.json";
+    std::ofstream out(plan);
+    out << "{\"waypoints\":[";
+    for (int k = 1; k <= 3; ++k) {
+      const Vec6 a = mid + (k / 3.0) * (kGoal - mid);
+      out << (k > 1 ? "," : "") << "{\"a\":[" << csv(a) << "]}";
+    }
+    out << "]}";
+    out.close();
+    ChildProcess cli({binary("ftwire"), "track", "--plan", plan, "--domain", dom});
+    ASSERT_EQ(cli.wait(40s), 0) << cli.stdout_text() << cli.stderr_text();
+    EXPECT_LT(rod::distance(kWire, rig.sim.a(), kGoal), 0.02);
+  }
+  {
+    ChildProcess cli({binary("ftwire"), "goto", "--wrench", "nan,0,0,0,0,0", "--domain", dom});
+    EXPECT_EQ(cli.wait(20s), 2) << cli.stderr_text();
+    ChildProcess bad_plan({binary("ftwire"), "track", "--plan", "/nonexistent.json", "--domain", dom});
+    EXPECT_EQ(bad_plan.wait(20s), 2) << bad_plan.stderr_text();
+    ChildProcess neg({binary("ftwire"), "goto", "--wrench", csv(kGoal), "--gain", "-1", "--domain", dom});
+    EXPECT_EQ(neg.wait(20s), 1) << neg.stderr_text();
+    EXPECT_NE(neg.stderr_text().find("rejected"), std::string::npos) << neg.stderr_text();
+  }
+  {
+    ChildProcess cli({binary("ftwire"), "stop", "--domain", dom});
+    EXPECT_EQ(cli.wait(20s), 0) << cli.stdout_text() << cli.stderr_text();
+    EXPECT_NE(cli.stdout_text().find("halted"), std::string::npos) << cli.stdout_text();
+  }
+}
+
+}  // namespace
+}  // namespace ftwire::test
