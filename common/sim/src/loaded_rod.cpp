@@ -32,9 +32,9 @@ Mat3 rotation(const Eigen::Vector4d& qv) {
 }
 
 struct Model {
-  Vec3 k;       ///< 1/c, 1/(N·m²)
-  Vec3 u0;      ///< rest curvature, 1/m
-  Vec3 w;       ///< weight per length in the base frame, N/m
+  Vec3 k;   ///< 1/c, 1/(N·m²)
+  Vec3 u0;  ///< rest curvature, 1/m
+  Vec3 w;   ///< weight per length in the base frame, N/m
   bool variational = true;
 
   /// Derivative of every state component (same layout as State).
@@ -46,10 +46,8 @@ struct Model {
     const Vec3 u = k.cwiseProduct(tau) + u0;
     // q' = ½ q ⊗ (0, u)
     const Eigen::Vector4d& q = s.q;
-    d.q << -0.5 * (q(1) * u(0) + q(2) * u(1) + q(3) * u(2)),
-        0.5 * (q(0) * u(0) + q(2) * u(2) - q(3) * u(1)),
-        0.5 * (q(0) * u(1) + q(3) * u(0) - q(1) * u(2)),
-        0.5 * (q(0) * u(2) + q(1) * u(1) - q(2) * u(0));
+    d.q << -0.5 * (q(1) * u(0) + q(2) * u(1) + q(3) * u(2)), 0.5 * (q(0) * u(0) + q(2) * u(2) - q(3) * u(1)),
+        0.5 * (q(0) * u(1) + q(3) * u(0) - q(1) * u(2)), 0.5 * (q(0) * u(2) + q(1) * u(1) - q(2) * u(0));
     d.p = R.col(0);
     const Vec3 wb = R.transpose() * w;  // weight per length in the body frame
     const Vec3 e1 = Vec3::UnitX();
@@ -184,9 +182,10 @@ RodResult integrate_rod(const Wire& wire, const Vec3& gravity_base, const Vec6& 
   double prev_prev_h = 0.0;
   bool have_prev = false;
   bool found = false;
-  double min_sv = 1.0;
+  double max_abs = 0.0;
+  int kept = 0;  // samples past t_skip
   Mat6 prev_scaled = Mat6::Zero();
-  bool have_prev_scaled = false;
+  std::vector<std::pair<double, Mat6>> local_minima;
   if (opt.stability) {
     stab.det_t.reserve(static_cast<std::size_t>(n));
     stab.det.reserve(static_cast<std::size_t>(n));
@@ -232,22 +231,26 @@ RodResult integrate_rod(const Wire& wire, const Vec3& gravity_base, const Vec6& 
         d0 = dj;
       }
     }
-    // Double-root cross-check: σ_min at interior local minima of |ĥ|.
-    if (have_prev && have_prev_scaled && std::abs(prev_h) <= std::abs(hd) &&
-        std::abs(prev_h) <= std::abs(prev_prev_h)) {
-      min_sv = std::min(min_sv, singular_ratio(prev_scaled));
+    // Double-root cross-check: remember interior local minima of |ĥ| (tested at the end).
+    if (kept >= 2 && std::abs(prev_h) <= std::abs(hd) && std::abs(prev_h) < std::abs(prev_prev_h)) {
+      local_minima.push_back({std::abs(prev_h), prev_scaled});
     }
-    prev_prev_h = have_prev ? prev_h : hd;
+    max_abs = std::max(max_abs, std::abs(hd));
+    ++kept;
+    prev_prev_h = prev_h;
     prev_h = hd;
     have_prev = true;
     prev_scaled = S;
-    have_prev_scaled = true;
   }
   if (opt.stability) {
-    if (have_prev_scaled) min_sv = std::min(min_sv, singular_ratio(prev_scaled));
+    double min_sv = have_prev ? singular_ratio(prev_scaled) : 0.0;
+    for (const auto& [value, scaled] : local_minima) {
+      min_sv = std::min(min_sv, singular_ratio(scaled));
+      if (value < opt.marginal_tolerance * max_abs) stab.marginal = true;
+    }
     stab.min_singular = min_sv;
-    stab.marginal = !found && min_sv < opt.marginal_tolerance;
-    stab.stable = !found && !stab.marginal;
+    if (found) stab.marginal = false;
+    stab.stable = have_prev && !found && !stab.marginal;
   }
   r.tip = geometry::make_pose(rotation(s.q), s.p);
   r.tip_wrench = s.mu;

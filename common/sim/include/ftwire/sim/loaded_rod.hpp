@@ -49,9 +49,11 @@
 /// |f| > (2π/0.02)²·c/L² ≈ 10⁵·c/L², far beyond any load in the simulator), the sign of the first
 /// kept sample is the reference. A sign change between two nodes is located by re-integrating that
 /// step with 32 sub-steps and interpolating linearly. A sign test cannot see a double root, so
-/// the smallest singular value of Ĵ at every interior local minimum of |ĥ| is computed too; below
-/// `marginal_tolerance` (relative to the largest) the equilibrium is reported unstable
-/// (`marginal`).
+/// every interior local minimum of |ĥ| is examined: if it dips below `marginal_tolerance`·max|ĥ|
+/// (a sampled double root ĥ ≈ k(t − t0)² is at most (h/2L)² ≈ 10⁻⁶ of the profile's scale) the
+/// equilibrium is reported unstable (`marginal`). The smallest singular value ratio of Ĵ at those
+/// minima and at t = L is reported as a cross-check (near the singular set it is small along the
+/// whole wire without any dip: that alone is not instability).
 #include <string>
 #include <vector>
 
@@ -60,41 +62,43 @@
 namespace ftwire::sim {
 
 struct RodOptions {
-  int steps = 200;         ///< RK4 steps on [0, L] (rounded up to a multiple of points − 1)
-  int points = 0;          ///< number m of output centreline points, t_k = k·L/(m−1); 0 = none
-  bool jacobian = true;    ///< integrate M and J
-  bool stability = true;   ///< det J sign test (implies jacobian)
-  bool frames = false;     ///< also return R(t_k) at the output points
-  double marginal_tolerance = 1e-7;  ///< σ_min/σ_max of Ĵ below this at a local min = unstable
+  int steps = 200;                   ///< RK4 steps on [0, L] (rounded up to a multiple of points − 1)
+  int points = 0;                    ///< number m of output centreline points, t_k = k·L/(m−1); 0 = none
+  bool jacobian = true;              ///< integrate M and J
+  bool stability = true;             ///< det J sign test (implies jacobian)
+  bool frames = false;               ///< also return R(t_k) at the output points
+  double marginal_tolerance = 1e-4;  ///< local min of |ĥ| below this · max|ĥ| = double root
 };
 
 struct Stability {
-  bool stable = false;         ///< no sign change and no marginal point on (t_skip, L]
-  bool marginal = false;       ///< a near-double root was seen (σ_min test)
-  double conjugate_t = 0.0;    ///< first conjugate point (sign change) in m, 0 if none
-  double t_skip = 0.0;         ///< samples below this arc length were ignored, m
-  double min_singular = 0.0;   ///< smallest σ_min/σ_max of Ĵ seen (local minima and t = L)
-  std::vector<double> det_t;   ///< arc lengths of the profile, m
-  std::vector<double> det;     ///< Hadamard ratio ĥ(t) of Ĵ(t), dimensionless in [−1, 1]
+  bool stable = false;        ///< no sign change and no marginal point on (t_skip, L]
+  bool marginal = false;      ///< a near-double root was seen (dip of |ĥ|)
+  double conjugate_t = 0.0;   ///< first conjugate point (sign change) in m, 0 if none
+  double t_skip = 0.0;        ///< samples below this arc length were ignored, m
+  double min_singular = 0.0;  ///< smallest σ_min/σ_max of Ĵ seen (local minima and t = L)
+  std::vector<double> det_t;  ///< arc lengths of the profile, m
+  std::vector<double> det;    ///< Hadamard ratio ĥ(t) of Ĵ(t), dimensionless in [−1, 1]
 };
 
 struct RodResult {
-  bool ok = false;                 ///< false: see error
+  bool ok = false;  ///< false: see error
   std::string error;
-  Pose tip = Pose::Identity();     ///< q(L): second gripper's wire frame in the base wire frame
-  Vec6 tip_wrench = Vec6::Zero();  ///< μ(L), body frame at the tip: wrench the second gripper exerts on the wire, (N·m, N)
-  Mat6 jacobian = Mat6::Zero();    ///< J(L): δb (ω, v) ≈ J δa (right/body twist of q(L))
-  Mat6 dmu_da = Mat6::Zero();      ///< M(L) = ∂μ(L)/∂a
-  std::vector<Vec3> points;        ///< centreline at t_k, base wire frame, m
-  std::vector<Mat3> frames;        ///< R(t_k) (if requested)
-  double energy = 0.0;             ///< elastic + gravity potential, J
+  Pose tip = Pose::Identity();  ///< q(L): second gripper's wire frame in the base wire frame
+  Vec6 tip_wrench =
+      Vec6::Zero();  ///< μ(L), body frame at the tip: wrench the second gripper exerts on the wire, (N·m, N)
+  Mat6 jacobian = Mat6::Zero();  ///< J(L): δb (ω, v) ≈ J δa (right/body twist of q(L))
+  Mat6 dmu_da = Mat6::Zero();    ///< M(L) = ∂μ(L)/∂a
+  std::vector<Vec3> points;      ///< centreline at t_k, base wire frame, m
+  std::vector<Mat3> frames;      ///< R(t_k) (if requested)
+  double energy = 0.0;           ///< elastic + gravity potential, J
   Stability stability;
 };
 
 /// Integrates the loaded rod from the base with μ(0) = a. `gravity_base` is g (m/s²) in the base
 /// wire frame (zero = the gravity-free model of common/rod). Never throws: bad input gives
 /// ok = false with a one-line error.
-RodResult integrate_rod(const Wire& wire, const Vec3& gravity_base, const Vec6& a, const RodOptions& opt = {});
+RodResult integrate_rod(const Wire& wire, const Vec3& gravity_base, const Vec6& a,
+                        const RodOptions& opt = {});
 
 /// The gravity in the base wire frame for a base wire frame pose in the world: R_wbᵀ·g_world.
 Vec3 gravity_in_base(const Pose& base_in_world, const Vec3& gravity_world);

@@ -1,0 +1,11 @@
+# Simulated world: gravity-loaded wire, F/T sensor, motion capture, arms, obstacles (DESIGN.md §5).
+file(GLOB FTWIRE_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+ftwire_add_library(sim
+  SOURCES ${FTWIRE_SIM_SOURCES}
+  DEPS ftwire::geometry Eigen3::Eigen
+  PRIVATE_DEPS yaml-cpp)
+# Obstacle contact needs common/collision; without it the World ignores scenes (and says so).
+if(TARGET ftwire::collision)
+  target_link_libraries(ftwire_sim PUBLIC ftwire::collision)
+  target_compile_definitions(ftwire_sim PUBLIC FTWIRE_SIM_HAVE_COLLISION=1)
+endif()

@@ -1,0 +1,1 @@
+ftwire_add_benchmark(bench_sim SOURCES bench_sim.cpp DEPS ftwire::sim)
