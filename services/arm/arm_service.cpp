@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -141,7 +142,7 @@ void ArmService::on_request(const Request& r) {
 void ArmService::on_wire_state(const wire_msgs::msg::WireState& m) {
   if (ctx_ != nullptr) ctx_->health->count_in();
   const control::Vec6 a = vec6(m.a());
-  const bool valid = m.flags() == 0 && a.allFinite();
+  const bool valid = estimation::wire_flags::is_valid(m.flags()) && a.allFinite();
   {
     std::lock_guard lock(mutex_);
     gate_.wire_state(a, valid, steady_ns());

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -231,7 +232,7 @@ void IdentifyService::on_state(const wire_msgs::msg::WireState& m) {
   received_.fetch_add(1, std::memory_order_relaxed);
   ctx_->health->count_in();
   const geometry::Vec6 a = dds::from_array(m.a());
-  if (m.flags() != 0) {
+  if (!estimation::wire_flags::is_valid(m.flags())) {
     rejected_flagged_.fetch_add(1, std::memory_order_relaxed);
     return;
   }

@@ -9,12 +9,15 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "ftwire/planning/motion_validator.hpp"
 #include "ftwire/planning/planner_factory.hpp"
+#include "seeded_rrtstar.hpp"
 
 namespace ftwire::planning {
 
@@ -42,6 +45,12 @@ const char* to_string(PlanStatus s) {
 
 namespace {
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+std::string timeout_reason(double limit) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "no valid path found within %.2f s (goal unreachable or time limit too short)", limit);
+  return buf;
+}
 }  // namespace
 
 struct WirePlanner::Impl {
@@ -72,6 +81,7 @@ struct WirePlanner::Impl {
     r.reason = std::move(reason);
     r.total_time = seconds_since(t0);
     r.validity_checks = checker->checks();
+    r.model_evaluations = checker->evaluations();
     return r;
   }
 
@@ -97,23 +107,58 @@ struct WirePlanner::Impl {
     const Validity vg = checker->check(goal.a);
     if (!vg.valid()) return fail(r, PlanStatus::kInvalidGoal, "goal " + vg.message(), t0);
 
-    auto pdef = std::make_shared<ob::ProblemDefinition>(si);
     ob::ScopedState<> start(si), target(si);
     space->set_wrench(start.get(), req.start);
     space->set_wrench(target.get(), goal.a);
-    pdef->addStartState(start);
-    auto goal_state = std::make_shared<ob::GoalState>(si);
-    goal_state->setState(target);
-    goal_state->setThreshold(config.goal_tolerance);
-    pdef->setGoal(goal_state);
-    pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-    planner->setProblemDefinition(pdef);
-    planner->setup();
+    auto make_pdef = [&] {
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+      pdef->addStartState(start);
+      auto goal_state = std::make_shared<ob::GoalState>(si);
+      goal_state->setState(target);
+      goal_state->setThreshold(config.goal_tolerance);
+      pdef->setGoal(goal_state);
+      pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+      return pdef;
+    };
+    const auto ts = Clock::now();
+    const auto deadline =
+        ts + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limit));
+    auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+    auto pdef = make_pdef();
+    const bool seeded = r.planner == "RRTstar" && config.seed_rrtstar;
+    if (seeded) {
+      // Phase 1: RRTConnect to the first feasible path (bidirectional: it threads the narrow
+      // passage from both sides). Phase 2 below: RRT* seeded with that path.
+      const auto connect = make_planner("RRTConnect", si, config);
+      connect->setProblemDefinition(pdef);
+      connect->setup();
+      connect->solve(ob::timedPlannerTerminationCondition(limit));
+      if (!pdef->hasExactSolution()) {
+        r.planning_time = seconds_since(ts);
+        return fail(r, PlanStatus::kTimeout, timeout_reason(limit), t0);
+      }
+      const og::PathGeometric feasible(*pdef->getSolutionPath()->as<og::PathGeometric>());
+      pdef = make_pdef();
+      auto star = std::make_shared<detail::SeededRRTstar>(si);
+      star->setRange(config.range);
+      star->setGoalBias(config.goal_bias);
+      star->setInformedSampling(config.informed_sampling);
+      star->setProblemDefinition(pdef);
+      star->setup();
+      if (!star->seed(feasible)) {
+        return fail(r, PlanStatus::kInternalError, "RRTConnect's path could not seed RRT*", t0);
+      }
+      planner = star;
+    } else {
+      planner->setProblemDefinition(pdef);
+      planner->setup();
+    }
 
-    // Stop at the time limit, or refine_time after the first exact solution.
-    // RRT* and BIT* report solutions through the intermediate-solution callback (they add the
-    // path to the problem definition only when solve() returns).
+    // Stop at the time limit, or refine_time after the first exact solution (seeded RRT*: after
+    // the seed). RRT* and BIT* report solutions through the intermediate-solution callback (they
+    // add the path to the problem definition only when solve() returns).
     std::optional<Clock::time_point> first;
+    if (seeded) first = Clock::now();
     pdef->setIntermediateSolutionCallback(
         [&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {
           if (!first) first = Clock::now();
@@ -123,20 +168,28 @@ struct WirePlanner::Impl {
       if (!first && pdef->hasExactSolution()) first = Clock::now();
       return first && seconds_since(*first) >= refine;
     });
-    const auto ptc = ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(limit), refined);
-    const auto ts = Clock::now();
+    const auto ptc = ob::plannerOrTerminationCondition(
+        ob::timedPlannerTerminationCondition(std::max(0.0, remaining())), refined);
     planner->solve(ptc);
     r.planning_time = seconds_since(ts);
-    if (!pdef->hasExactSolution()) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "no valid path found within %.2f s (goal unreachable or time limit too short)", limit);
-      return fail(r, PlanStatus::kTimeout, buf, t0);
-    }
+    if (!pdef->hasExactSolution()) return fail(r, PlanStatus::kTimeout, timeout_reason(limit), t0);
+    const auto tp = Clock::now();
     og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
     if (config.simplify) {
-      og::PathSimplifier simplifier(si, pdef->getGoal());
-      simplifier.simplify(path, config.simplify_time);
+      // Bounded shortcutting (path length only decreases): small batches of vertex removal and
+      // segment shortcuts, re-checking the budget between batches. OMPL's simplify() runs a full
+      // pass "at least once" (B-spline smoothing + checkAndRepair included), which took 1–3 s
+      // on the narrow passage regardless of its time budget.
+      og::PathSimplifier simplifier(si);
+      const auto te = Clock::now();
+      int idle = 0;
+      while (seconds_since(te) < config.simplify_time && idle < 3) {
+        const double before = path.length();
+        simplifier.reduceVertices(path, 8);
+        simplifier.shortcutPath(path, 8, 4);
+        idle = path.length() < before * (1.0 - 1e-3) ? 0 : idle + 1;
+      }
+      simplifier.collapseCloseVertices(path, 8);
     }
     // Waypoints: every motion-validator check point (all validated), or N uniform ones
     // re-validated below (falling back to the dense path if one fails).
@@ -147,7 +200,7 @@ struct WirePlanner::Impl {
       out.clear();
       for (std::size_t k = 0; k < p.getStateCount(); ++k) {
         const Vec6 a = space->wrench(p.getState(k));
-        Validity v = checker->check(a);
+        Validity v = checker->check_state(p.getState(k));
         if (!v.valid()) return k;
         Waypoint w;
         w.a = a;
@@ -167,9 +220,11 @@ struct WirePlanner::Impl {
       }
     }
     r.path_length = dense.length();
+    r.postprocess_time = seconds_since(tp);
     r.status = PlanStatus::kSuccess;
     r.total_time = seconds_since(t0);
     r.validity_checks = checker->checks();
+    r.model_evaluations = checker->evaluations();
     return r;
   }
 };

@@ -1,7 +1,9 @@
 #include "ftwire/planning/validity.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 
 namespace ftwire::planning {
@@ -44,12 +46,51 @@ WireValidityChecker::WireValidityChecker(const ob::SpaceInformationPtr& si,
       config_(config),
       collision_(scene, {space_->model().params().radius, config.collision_margin}) {}
 
-bool WireValidityChecker::isValid(const ob::State* state) const {
-  return check(space_->wrench(state)).valid();
+std::size_t WireValidityChecker::KeyHash::operator()(const Key& k) const noexcept {
+  std::size_t h = 1469598103934665603ull;
+  for (double d : k) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &d, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+void WireValidityChecker::reset_checks() {
+  checks_ = 0;
+  evaluations_ = 0;
+  std::lock_guard lock(cache_mutex_);
+  cache_.clear();
+}
+
+bool WireValidityChecker::isValid(const ob::State* state) const { return check_state(state).valid(); }
+
+Validity WireValidityChecker::check_state(const ob::State* state) const {
+  ++checks_;
+  const auto* values = state->as<WireStateSpace::StateType>()->values;
+  Key key;
+  for (std::size_t i = 0; i < 6; ++i) key[i] = values[i];
+  {
+    std::lock_guard lock(cache_mutex_);
+    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+  }
+  Validity v = evaluate(space_->wrench(state));
+  std::lock_guard lock(cache_mutex_);
+  if (cache_.size() < kCacheCapacity) {
+    Validity& slot = cache_[key];
+    slot = v;
+    if (!slot.valid()) slot.sample = ModelSample{};  // only valid states need their shape again
+  }
+  return v;
 }
 
 Validity WireValidityChecker::check(const Vec6& a) const {
   ++checks_;
+  return evaluate(a);
+}
+
+Validity WireValidityChecker::evaluate(const Vec6& a) const {
   Validity v;
   if (!a.allFinite()) {
     v.reason = Invalidity::kOutOfBounds;
@@ -61,6 +102,7 @@ Validity WireValidityChecker::check(const Vec6& a) const {
     v.reason = Invalidity::kOutOfBounds;
     return v;
   }
+  ++evaluations_;
   v.sample = space_->model().evaluate(a);
   const ModelSample& s = v.sample;
   if (!s.ok) {

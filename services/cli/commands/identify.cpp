@@ -40,6 +40,7 @@
 
 #include "command_registry.hpp"
 #include "dds_options.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
@@ -234,7 +235,7 @@ int run_excite(const ExciteArgs& args, std::uint64_t seed) {
                                                       dds::Role::kSensorStream,
                                                       [&](const msg::WireState& m, const dds::SampleMeta&) {
                                                         const geometry::Vec6 a = dds::from_array(m.a());
-                                                        if (m.flags() != 0 || !a.allFinite()) return;
+                                                        if (!estimation::wire_flags::is_valid(m.flags()) || !a.allFinite()) return;
                                                         std::lock_guard lock(mutex);
                                                         if (arm && !arm->moving()) at_rest.push_back(a);
                                                       });

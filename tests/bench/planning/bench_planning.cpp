@@ -1,7 +1,10 @@
 // Planning benchmark: narrow passage and open scene, 20 runs each (one seeded process: OMPL's
 // seed is process-wide, so run k of a scene draws the k-th stream after the runs before it).
-// Counters: success rate, median and max planning time (s, solve() only, 5 s limit), validity
-// checks per second during solve() + post-processing.
+// Counters: success rate, median and max planning time (s, solve() only, 5 s limit), median and
+// max total time per request (validation + solve + post-processing), median post-processing
+// time, validity checks per second (cached or not) and forward-model evaluations per second over
+// the whole request. "RRTstar" is the default (RRTConnect-seeded RRT*); "RRTstar_plain" is
+// single-tree RRT* from the start, for reference.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -16,13 +19,23 @@ namespace {
 
 constexpr int kRuns = 20;
 
-void run(benchmark::State& state, const std::string& scene, const std::string& planner_name) {
-  const Problem p = load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + scene + ".yaml");
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void run(benchmark::State& state, const std::string& scene, std::string planner_name) {
+  Problem p = load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + scene + ".yaml");
+  if (planner_name == "RRTstar_plain") {
+    planner_name = "RRTstar";
+    p.config.seed_rrtstar = false;
+  }
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   for (auto _ : state) {
-    std::vector<double> times;
+    std::vector<double> times, totals, post;
     int ok = 0;
-    long long checks = 0;
+    long long checks = 0, evaluations = 0;
     double busy = 0.0;
     for (int k = 0; k < kRuns; ++k) {
       PlanRequest q;
@@ -33,14 +46,20 @@ void run(benchmark::State& state, const std::string& scene, const std::string& p
       const PlanResult r = planner.plan(q);
       ok += r.ok() ? 1 : 0;
       times.push_back(r.planning_time);
+      totals.push_back(r.total_time);
+      if (r.ok()) post.push_back(r.postprocess_time);
       checks += r.validity_checks;
+      evaluations += r.model_evaluations;
       busy += r.total_time;
     }
-    std::sort(times.begin(), times.end());
     state.counters["success_rate"] = static_cast<double>(ok) / kRuns;
-    state.counters["median_s"] = 0.5 * (times[kRuns / 2 - 1] + times[kRuns / 2]);
-    state.counters["max_s"] = times.back();
+    state.counters["median_s"] = median(times);
+    state.counters["max_s"] = *std::max_element(times.begin(), times.end());
+    state.counters["median_total_s"] = median(totals);
+    state.counters["max_total_s"] = *std::max_element(totals.begin(), totals.end());
+    state.counters["median_post_s"] = post.empty() ? 0.0 : median(post);
     state.counters["checks_per_s"] = static_cast<double>(checks) / busy;
+    state.counters["evals_per_s"] = static_cast<double>(evaluations) / busy;
   }
 }
 
@@ -54,10 +73,16 @@ BENCHMARK_CAPTURE(run, narrow_RRTstar, std::string("narrow_passage"), std::strin
 BENCHMARK_CAPTURE(run, narrow_RRTConnect, std::string("narrow_passage"), std::string("RRTConnect"))
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(run, narrow_RRTstar_plain, std::string("narrow_passage"), std::string("RRTstar_plain"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, open_RRTstar, std::string("open"), std::string("RRTstar"))
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, open_RRTConnect, std::string("open"), std::string("RRTConnect"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(run, open_RRTstar_plain, std::string("open"), std::string("RRTstar_plain"))
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

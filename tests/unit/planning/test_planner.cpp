@@ -71,6 +71,27 @@ TEST(Planner, NarrowPassageRrtConnectPathIsValid) {
   EXPECT_GT(r.path_length, 1.05 * rod::distance(p.wire, p.start, p.goal));
 }
 
+TEST(Planner, NarrowPassageDefaultRrtStarPathIsValid) {
+  // The default planner: RRT* seeded with RRTConnect's first path, then refined by RRT*.
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
+  const auto r = planner.plan(request(p));
+  expect_path_valid(p, r, p.config.motion_resolution);
+  EXPECT_EQ(r.planner, "RRTstar");
+  EXPECT_LT(r.planning_time, p.config.time_limit + 0.5);
+  EXPECT_GT(r.path_length, 1.05 * rod::distance(p.wire, p.start, p.goal));
+  // The validity cache: waypoints reuse the planner's verdicts instead of re-running the model.
+  EXPECT_LT(r.model_evaluations, r.validity_checks);
+}
+
+TEST(Planner, PlainRrtStarStillAvailable) {
+  Problem p = load_problem(scene_path("open"));
+  p.config.seed_rrtstar = false;
+  WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
+  const auto r = planner.plan(request(p));
+  expect_path_valid(p, r, p.config.motion_resolution);
+}
+
 TEST(Planner, NWaypointsAreRevalidated) {
   Problem p = load_problem(scene_path("open"));
   p.config.waypoints = 12;

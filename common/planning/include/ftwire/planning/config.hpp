@@ -36,6 +36,13 @@ struct PlannerConfig {
   /// After the first exact solution, optimising planners (RRT*, PRM*, BIT*) keep improving for
   /// this long (s) and then stop; never past time_limit. 0: stop at the first solution.
   double refine_time = 0.25;
+  /// RRTstar only: first find a feasible path with RRTConnect (bidirectional, it threads narrow
+  /// passages), insert it into RRT*'s tree as the initial solution, then let RRT* improve it
+  /// (sampling, rewiring, path-length objective) for refine_time. false: plain single-tree RRT*
+  /// from the start (fails the narrow passage within 5 s).
+  bool seed_rrtstar = true;
+  /// RRT* (seeded): sample only the informed ellipsoid that can still shorten the best path.
+  bool informed_sampling = true;
   double goal_tolerance = 1e-6;  ///< normalised distance at which the goal counts as reached
   bool simplify = true;          ///< shortcut + smooth the path (OMPL PathSimplifier)
   double simplify_time = 0.2;    ///< s, time budget of the simplifier

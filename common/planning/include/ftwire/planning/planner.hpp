@@ -44,10 +44,12 @@ struct PlanResult {
   Vec6 goal_a = Vec6::Zero();       ///< resolved goal wrench, SI
   std::string goal_source;          ///< see ResolvedGoal::source
   std::string planner;
-  double planning_time = 0.0;     ///< s, solve() only
-  double total_time = 0.0;        ///< s, validation + solve + post-processing
-  double path_length = 0.0;       ///< normalised A-space length of the returned path
-  long long validity_checks = 0;  ///< state validity checks during this request
+  double planning_time = 0.0;       ///< s, solve() only (seeded RRT*: RRTConnect + RRT* refinement)
+  double postprocess_time = 0.0;    ///< s, simplification + waypoints (b, shape, clearance)
+  double total_time = 0.0;          ///< s, validation + solve + post-processing
+  double path_length = 0.0;         ///< normalised A-space length of the returned path
+  long long validity_checks = 0;    ///< state validity checks during this request (cached or not)
+  long long model_evaluations = 0;  ///< forward-model calls during this request (cache misses)
   [[nodiscard]] bool ok() const { return status == PlanStatus::kSuccess; }
 };
 

@@ -1,0 +1,274 @@
+#include "plan_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+
+#include "ftwire/dds/time.hpp"
+#include "ftwire/dds/topics.hpp"
+#include "ftwire/planning/planner_factory.hpp"
+#include "scene_msg.hpp"
+
+namespace ftwire::planning_service {
+
+PlanServiceConfig parse_config(const config::Config& s) {
+  s.allow_only({"max_concurrent", "queue_size", "wire_c", "wire_length", "wire_radius", "model_points",
+                "scene_file", "planner", "time_limit", "refine_time", "margin", "motion_resolution",
+                "workspace_radius", "seed"});
+  PlanServiceConfig c;
+  c.max_concurrent = static_cast<int>(s.number("max_concurrent", c.max_concurrent, 1, 16));
+  c.queue_size = static_cast<int>(s.number("queue_size", c.queue_size, 0, 1000));
+  const auto wc = s.numbers("wire_c", 3, {c.wire.c(0), c.wire.c(1), c.wire.c(2)});
+  c.wire.c = geometry::Vec3(wc[0], wc[1], wc[2]);
+  c.wire.L = s.number("wire_length", c.wire.L, 1e-3, 100.0);
+  c.wire.radius = s.number("wire_radius", c.wire.radius, 1e-5, 0.1);
+  if (auto e = c.wire.validate()) throw s.error("wire_c", *e);
+  c.model_points = static_cast<int>(s.number("model_points", c.model_points, 10, 1000));
+  c.scene_file = s.get<std::string>("scene_file", "");
+  if (!c.scene_file.empty()) {
+    try {
+      (void)collision::load_scene(c.scene_file);
+    } catch (const collision::SceneError& e) {
+      throw s.error("scene_file", e.what());
+    }
+  }
+  auto& p = c.planner;
+  p.planner = s.get<std::string>("planner", p.planner);
+  bool known = false;
+  for (const auto& n : planning::planner_names()) known = known || n == p.planner;
+  if (!known) throw s.error("planner", "unknown planner '" + p.planner + "'");
+  p.time_limit = s.number("time_limit", p.time_limit, 0.01, 3600.0);
+  p.refine_time = s.number("refine_time", p.refine_time, 0.0, 3600.0);
+  p.collision_margin = s.number("margin", p.collision_margin, 0.0, 1.0);
+  p.motion_resolution = s.number("motion_resolution", p.motion_resolution, 1e-4, 10.0);
+  const double ws = s.number("workspace_radius", 0.0, 0.0, 100.0);
+  if (ws > 0.0) {
+    p.workspace.kind = planning::Workspace::Kind::kSphere;
+    p.workspace.radius = ws;
+  }
+  p.seed = static_cast<std::uint32_t>(s.number("seed", p.seed, 0, 4294967295.0));
+  if (auto e = p.validate()) throw s.error("planner", *e);
+  return c;
+}
+
+std::string PlanService::describe() const {
+  return "consumes " + std::string(dds::topics::kPlanRequest) + ", " + std::string(dds::topics::kScene) +
+         " (latched), " + std::string(dds::topics::kParams) + " (latched); produces " +
+         std::string(dds::topics::kPlanResult) + "; " + std::to_string(cfg_.max_concurrent) +
+         " worker(s), queue " + std::to_string(cfg_.queue_size) + ", default planner " + cfg_.planner.planner;
+}
+
+void PlanService::add_options(CLI::App& app) {
+  app.add_option_function<int>(
+         "--max-concurrent", [this](int n) { flag_max_concurrent_ = n; },
+         "requests planned concurrently (overrides ftwire-plan.max_concurrent)")
+      ->check(CLI::Range(1, 16));
+}
+
+void PlanService::configure(const config::Config& section) {
+  cfg_ = parse_config(section);
+  if (flag_max_concurrent_) cfg_.max_concurrent = *flag_max_concurrent_;
+  params_ = cfg_.wire;
+  if (!cfg_.scene_file.empty()) {
+    file_scene_ = std::make_shared<const collision::Scene>(collision::load_scene(cfg_.scene_file));
+  }
+  // OMPL's seed is process-wide and must be set before any OMPL RNG exists (config.hpp).
+  planning::seed_ompl(cfg_.planner.seed);
+}
+
+void PlanService::start(service::Context& ctx) {
+  ctx_ = &ctx;
+  auto p = ctx.participant;
+  results_ = std::make_unique<dds::Publisher<wire_msgs::msg::PlanResultPubSubType>>(
+      p, dds::topics::kPlanResult, dds::Role::kReliable);
+  scene_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::ScenePubSubType>>(
+      p, dds::topics::kScene, dds::Role::kLatched,
+      [this](const wire_msgs::msg::Scene& m, const dds::SampleMeta&) {
+        try {
+          auto s = std::make_shared<const collision::Scene>(
+              from_msg(m, "scene revision " + std::to_string(m.revision())));
+          spdlog::info("ftwire-plan: scene revision {} ({} obstacles)", m.revision(), s->obstacles.size());
+          std::lock_guard lock(state_mutex_);
+          latched_scene_ = std::move(s);
+        } catch (const std::exception& e) {
+          spdlog::warn("ftwire-plan: ignoring invalid scene: {}", e.what());
+        }
+      });
+  params_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>>(
+      p, dds::topics::kParams, dds::Role::kLatched,
+      [this](const wire_msgs::msg::WireParams& m, const dds::SampleMeta&) {
+        rod::WireParams w = cfg_.wire;  // radius is not identified: keep the configured one
+        w.c = geometry::Vec3(m.c()[0], m.c()[1], m.c()[2]);
+        w.L = m.length();
+        if (auto e = w.validate()) {
+          spdlog::warn("ftwire-plan: ignoring invalid WireParams ({}): {}", m.method(), *e);
+          return;
+        }
+        std::lock_guard lock(state_mutex_);
+        params_ = w;
+        params_source_ = "WireParams (" + m.method() + ")";
+      });
+  {
+    std::lock_guard lock(queue_mutex_);
+    stopping_ = false;
+  }
+  for (int i = 0; i < cfg_.max_concurrent; ++i) workers_.emplace_back([this] { worker(); });
+  requests_ = std::make_unique<dds::Subscriber<wire_msgs::msg::PlanRequestPubSubType>>(
+      p, dds::topics::kPlanRequest, dds::Role::kReliable,
+      [this](const Request& r, const dds::SampleMeta&) { on_request(r); });
+}
+
+void PlanService::stop() {
+  requests_.reset();  // no new requests
+  {
+    std::lock_guard lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  for (auto& t : workers_) t.join();  // a running plan ends within its time limit
+  workers_.clear();
+  for (const auto& req : queue_) {
+    Result r;
+    r.success(false);
+    r.reason("refused: ftwire-plan is shutting down");
+    reply(std::move(r), req);
+  }
+  queue_.clear();
+  params_sub_.reset();
+  scene_sub_.reset();
+  results_.reset();
+}
+
+void PlanService::on_request(const Request& req) {
+  if (ctx_ != nullptr) ctx_->health->count_in();
+  std::unique_lock lock(queue_mutex_);
+  const int waiting = static_cast<int>(queue_.size());
+  const int idle = cfg_.max_concurrent - busy_;
+  if (stopping_ || waiting - idle >= cfg_.queue_size) {
+    const std::string why = stopping_ ? "refused: ftwire-plan is shutting down"
+                                      : "refused: queue full (" + std::to_string(busy_) + " planning, " +
+                                            std::to_string(waiting) + " queued; max_concurrent " +
+                                            std::to_string(cfg_.max_concurrent) + ", queue_size " +
+                                            std::to_string(cfg_.queue_size) + ")";
+    lock.unlock();
+    spdlog::warn("ftwire-plan: request {} from {}: {}", req.request_id(), req.client(), why);
+    Result r;
+    r.success(false);
+    r.reason(why);
+    reply(std::move(r), req);
+    return;
+  }
+  queue_.push_back(req);
+  lock.unlock();
+  queue_cv_.notify_one();
+}
+
+void PlanService::worker() {
+  for (;;) {
+    Request req;
+    {
+      std::unique_lock lock(queue_mutex_);
+      queue_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      req = std::move(queue_.front());
+      queue_.pop_front();
+      ++busy_;
+    }
+    Result r;
+    try {
+      r = serve(req);
+    } catch (const std::exception& e) {
+      r = Result();
+      r.success(false);
+      r.reason(std::string("internal error: ") + e.what());
+    }
+    reply(std::move(r), req);
+    std::lock_guard lock(queue_mutex_);
+    --busy_;
+  }
+}
+
+PlanService::Result PlanService::serve(const Request& req) {
+  Result out;
+  out.success(false);
+  std::shared_ptr<const collision::Scene> scene;
+  rod::WireParams params;
+  std::string params_source;
+  {
+    std::lock_guard lock(state_mutex_);
+    params = params_;
+    params_source = params_source_;
+    scene = req.use_latched_scene() ? (latched_scene_ ? latched_scene_ : file_scene_) : nullptr;
+  }
+  if (req.use_latched_scene() && !scene) {
+    out.reason("invalid request: no scene received on " + std::string(dds::topics::kScene) +
+               " and no ftwire-plan.scene_file configured");
+    return out;
+  }
+  if (!req.use_latched_scene()) {
+    try {
+      scene = std::make_shared<const collision::Scene>(from_msg(req.scene(), "request scene"));
+    } catch (const std::exception& e) {
+      out.reason(std::string("invalid request: ") + e.what());
+      return out;
+    }
+  }
+  planning::PlannerConfig pc = cfg_.planner;
+  if (req.waypoints() == 1) {
+    out.reason("invalid request: waypoints must be 0 (dense) or >= 2");
+    return out;
+  }
+  pc.waypoints = static_cast<int>(req.waypoints());
+  planning::PlanRequest q;
+  q.start = dds::from_array(req.start());
+  q.planner = req.planner();
+  q.time_limit = req.time_limit();
+  if (req.goal_kind() == wire_msgs::msg::PlanRequest_Constants::GOAL_SHAPE) {
+    std::vector<geometry::Vec3> pts;
+    pts.reserve(req.goal_shape().size());
+    for (const auto& p : req.goal_shape()) pts.push_back(dds::from_point(p));
+    q.goal = planning::GoalSpec::from_shape(std::move(pts));
+  } else if (req.goal_kind() == wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH) {
+    q.goal = planning::GoalSpec::from_wrench(dds::from_array(req.goal_wrench()));
+  } else {
+    out.reason("invalid request: unknown goal_kind " + std::to_string(req.goal_kind()));
+    return out;
+  }
+  spdlog::info("ftwire-plan: request {} from {}: planner {}, {} obstacles, params {}", req.request_id(),
+               req.client(), q.planner.empty() ? pc.planner : q.planner, scene->obstacles.size(),
+               params_source);
+  planning::WirePlanner planner(planning::make_rod_model(params, cfg_.model_points), *scene, pc);
+  const planning::PlanResult r = planner.plan(q);
+  out.planner(r.planner);
+  out.planning_time(r.planning_time);
+  out.path_length(r.path_length);
+  if (!r.ok()) {
+    out.reason(std::string(planning::to_string(r.status)) + ": " + r.reason);
+    spdlog::info("ftwire-plan: request {} failed in {:.3f} s: {}", req.request_id(), r.total_time,
+                 out.reason());
+    return out;
+  }
+  out.success(true);
+  out.waypoints().reserve(r.waypoints.size());
+  for (const auto& w : r.waypoints) out.waypoints().push_back(to_msg(w));
+  spdlog::info("ftwire-plan: request {} planned in {:.3f} s ({:.3f} s total): {} waypoints, length {:.2f}",
+               req.request_id(), r.planning_time, r.total_time, r.waypoints.size(), r.path_length);
+  return out;
+}
+
+void PlanService::reply(Result r, const Request& req) {
+  r.request_id(req.request_id());
+  r.client(req.client());
+  r.header().stamp(dds::to_msg_time(dds::now_ns()));
+  r.header().frame_id("wire_base");
+  std::lock_guard lock(reply_mutex_);
+  if (results_ && results_->publish(r)) {
+    if (ctx_ != nullptr) ctx_->health->count_out();
+  } else {
+    spdlog::error("ftwire-plan: could not publish the result of request {}", req.request_id());
+  }
+}
+
+}  // namespace ftwire::planning_service

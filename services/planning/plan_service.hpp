@@ -1,0 +1,93 @@
+#pragma once
+/// @file ftwire-plan: PlanRequest → PlanResult over DDS, on worker threads (DESIGN.md §1).
+///
+/// Consumes rt/wire/plan/request (wire_msgs/PlanRequest, reliable), the latched scene
+/// rt/wire/scene (wire_msgs/Scene) and the latched wire parameters rt/wire/params
+/// (wire_msgs/WireParams; nominal parameters from the configuration until they arrive).
+/// Produces rt/wire/plan/result (wire_msgs/PlanResult, reliable), echoing request_id and client.
+///
+/// Requests are queued by the DDS callback and served by `max_concurrent` worker threads (never
+/// on the middleware's thread); when `queue_size` requests are already waiting, a new one is
+/// refused at once with the reason. Each request gets its own WirePlanner (scene and parameters
+/// as of the moment it starts), so workers share nothing but the OMPL RNG.
+#include <wire_msgs/msg/PlanRequestPubSubTypes.h>
+#include <wire_msgs/msg/PlanResultPubSubTypes.h>
+#include <wire_msgs/msg/ScenePubSubTypes.h>
+#include <wire_msgs/msg/WireParamsPubSubTypes.h>
+
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ftwire/collision/scene.hpp"
+#include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/subscriber.hpp"
+#include "ftwire/planning/config.hpp"
+#include "ftwire/planning/planner.hpp"
+#include "ftwire/rod/wire_params.hpp"
+#include "ftwire/service/service.hpp"
+
+namespace ftwire::planning_service {
+
+/// The `ftwire-plan:` section.
+struct PlanServiceConfig {
+  int max_concurrent = 1;  ///< worker threads (requests planned at the same time)
+  int queue_size = 8;      ///< requests waiting for a worker beyond which new ones are refused
+  /// Nominal wire parameters (used until WireParams arrive): c N·m², L m; radius m (always).
+  rod::WireParams wire;
+  int model_points = 50;   ///< centreline points of the model (shape in each waypoint)
+  std::string scene_file;  ///< scene used when the request asks for the latched scene and none arrived
+  planning::PlannerConfig planner;  ///< planner defaults (planner, time_limit, margin, workspace, ...)
+};
+
+/// Parses and validates the section; throws config::ConfigError naming the key.
+PlanServiceConfig parse_config(const config::Config& section);
+
+class PlanService final : public service::Service {
+ public:
+  std::string name() const override { return "ftwire-plan"; }
+  std::string describe() const override;
+  void add_options(CLI::App& app) override;
+  void configure(const config::Config& section) override;
+  void start(service::Context& ctx) override;
+  void stop() override;
+
+ private:
+  using Request = wire_msgs::msg::PlanRequest;
+  using Result = wire_msgs::msg::PlanResult;
+
+  void on_request(const Request& req);  // DDS thread: enqueue or refuse
+  void worker();
+  Result serve(const Request& req);
+  void reply(Result r, const Request& req);
+
+  PlanServiceConfig cfg_;
+  std::optional<int> flag_max_concurrent_;
+  service::Context* ctx_ = nullptr;
+
+  std::mutex state_mutex_;  // latched scene and params
+  std::shared_ptr<const collision::Scene> latched_scene_;
+  std::shared_ptr<const collision::Scene> file_scene_;
+  rod::WireParams params_;
+  std::string params_source_ = "nominal (config)";
+
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Request> queue_;
+  int busy_ = 0;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
+
+  std::mutex reply_mutex_;
+  std::unique_ptr<dds::Publisher<wire_msgs::msg::PlanResultPubSubType>> results_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::ScenePubSubType>> scene_sub_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>> params_sub_;
+  std::unique_ptr<dds::Subscriber<wire_msgs::msg::PlanRequestPubSubType>> requests_;
+};
+
+}  // namespace ftwire::planning_service
