@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/rod/metric.hpp"
 
 namespace ftwire::arm {

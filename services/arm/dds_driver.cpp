@@ -6,7 +6,7 @@
 
 namespace ftwire::arm {
 
-DdsArmDriver::DdsArmDriver(std::shared_ptr<dds::Participant> participant, double linear_speed,
+DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
                            double angular_speed,
                            std::function<void(const wire_msgs::msg::ArmState&)> on_state)
     : linear_speed_(linear_speed),

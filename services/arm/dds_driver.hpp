@@ -16,8 +16,8 @@ namespace ftwire::arm {
 class DdsArmDriver : public control::Driver {
  public:
   /// `on_state` is called on the middleware thread for every ArmState.
-  DdsArmDriver(std::shared_ptr<dds::Participant> participant, double linear_speed, double angular_speed,
-               std::function<void(const wire_msgs::msg::ArmState&)> on_state);
+  DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
+               double angular_speed, std::function<void(const wire_msgs::msg::ArmState&)> on_state);
   bool send(const control::Pose& target, std::uint64_t command_id) override;
   [[nodiscard]] std::optional<control::DriverState> state() const override;
 

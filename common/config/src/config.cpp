@@ -54,7 +54,7 @@ std::vector<double> Config::numbers(const std::string& key, std::size_t n,
                                     const std::vector<double>& fallback) const {
   if (!has(key)) return fallback;
   if (!node_[key].IsSequence()) throw error(key, "expected a list of " + std::to_string(n) + " numbers");
-  const auto v = convert<std::vector<double>>(key);
+  auto v = convert<std::vector<double>>(key);
   if (v.size() != n)
     throw error(key, "expected " + std::to_string(n) + " numbers, got " + std::to_string(v.size()));
   for (double x : v) {

@@ -40,7 +40,7 @@ std::string temp_dir(const std::string& tag) {
   return templ;
 }
 
-ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::string> env,
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::vector<std::string>& env,
                            const std::string& log_dir, const std::string& log_name) {
   const std::string dir = log_dir.empty() ? temp_dir("child") : log_dir;
   out_path_ = dir + "/" + log_name + ".stdout";
@@ -64,12 +64,14 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::strin
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
 
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (auto& a : argv) args.push_back(a.data());
   args.push_back(nullptr);
   std::vector<std::string> envs;
   for (char** e = environ; *e != nullptr; ++e) envs.emplace_back(*e);
-  for (auto& e : env) envs.push_back(e);
+  envs.insert(envs.end(), env.begin(), env.end());
   std::vector<char*> envp;
+  envp.reserve(envs.size() + 1);
   for (auto& e : envs) envp.push_back(e.data());
   envp.push_back(nullptr);
   const int rc = posix_spawn(&pid_, argv[0].c_str(), &actions, &attr, args.data(), envp.data());

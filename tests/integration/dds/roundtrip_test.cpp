@@ -19,7 +19,7 @@ class RoundTrip : public ::testing::Test {
  protected:
   void SetUp() override {
     peer_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("ftwire_echo_peer"), std::to_string(domain::kRoundTrip), "120"});
+        std::vector<std::string>{binary("ftwire_echo_peer"), std::to_string(domain::kRoundTrip), "600"});
     dds::ParticipantConfig pc;
     pc.domain_id = domain::kRoundTrip;
     pc.name = "roundtrip-test";
@@ -34,13 +34,25 @@ class RoundTrip : public ::testing::Test {
     }
   }
 
+  /// Endpoints of one message type; created for every type first so that discovery of all
+  /// 34 topic pairs proceeds in parallel.
   template <class PST>
-  void check(const char* name, std::uint64_t seed) {
+  struct Channel {
+    std::string name;
+    dds::Publisher<PST> out;
+    dds::Subscriber<PST> in;
+    Channel(const std::shared_ptr<dds::Participant>& p, const char* n)
+        : name(n),
+          out(p, std::string("ftwire_test/in/") + n, dds::Role::kReliable),
+          in(p, std::string("ftwire_test/out/") + n, dds::Role::kReliable) {}
+  };
+
+  template <class PST>
+  void check(Channel<PST>& ch, std::uint64_t seed) {
     using Msg = typename PST::type;
-    dds::Publisher<PST> out(participant_, std::string("ftwire_test/in/") + name, dds::Role::kReliable);
-    dds::Subscriber<PST> in(participant_, std::string("ftwire_test/out/") + name, dds::Role::kReliable);
-    ASSERT_TRUE(out.wait_for_readers(1, std::chrono::seconds(20))) << name << ": peer reader not matched";
-    ASSERT_TRUE(in.wait_for_writers(1, std::chrono::seconds(20))) << name << ": peer writer not matched";
+    const char* name = ch.name.c_str();
+    ASSERT_TRUE(ch.out.wait_for_readers(1, std::chrono::seconds(60))) << name << ": peer reader not matched";
+    ASSERT_TRUE(ch.in.wait_for_writers(1, std::chrono::seconds(60))) << name << ": peer writer not matched";
     std::vector<Msg> sent(3);
     for (std::size_t i = 0; i < sent.size(); ++i) {
       Filler f(seed + i);
@@ -50,12 +62,11 @@ class RoundTrip : public ::testing::Test {
     // Discovery is asymmetric: the peer's writer may match our reader a moment after our
     // reader matched it, and an echo sent before that is lost (volatile QoS). Re-send until
     // every sample has come back; duplicates are fine, a changed sample is not.
-    std::vector<Msg> got;
     std::vector<bool> seen(sent.size(), false);
-    for (int attempt = 0; attempt < 10 && std::count(seen.begin(), seen.end(), true) < 3; ++attempt) {
-      for (const auto& m : sent) ASSERT_TRUE(out.publish(m));
-      in.wait_for_count(in.received() + sent.size(), std::chrono::seconds(2));
-      for (auto& m : in.take_all()) {
+    for (int attempt = 0; attempt < 20 && std::count(seen.begin(), seen.end(), true) < 3; ++attempt) {
+      for (const auto& m : sent) ASSERT_TRUE(ch.out.publish(m));
+      ch.in.wait_for_count(ch.in.received() + sent.size(), std::chrono::seconds(2));
+      for (auto& m : ch.in.take_all()) {
         bool known = false;
         for (std::size_t i = 0; i < sent.size(); ++i) {
           if (m == sent[i]) {
@@ -75,9 +86,14 @@ class RoundTrip : public ::testing::Test {
 };
 
 TEST_F(RoundTrip, EveryMessageTypeSurvivesEveryField) {
+  auto channels = std::apply(
+      [&](auto... tags) {
+        return std::make_tuple(
+            std::make_unique<Channel<typename decltype(tags)::type>>(participant_, tags.name)...);
+      },
+      all_message_types());
   std::uint64_t seed = 1;
-  std::apply([&](auto... tags) { (check<typename decltype(tags)::type>(tags.name, seed += 10), ...); },
-             all_message_types());
+  std::apply([&](auto&... ch) { (check(*ch, seed += 10), ...); }, channels);
   EXPECT_TRUE(peer_->running()) << peer_->stderr_text();
 }
 

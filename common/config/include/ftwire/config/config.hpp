@@ -55,8 +55,8 @@ class Config {
   std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
 
  private:
-  Config(YAML::Node node, std::string file, std::string prefix)
-      : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {}
+  Config(const YAML::Node& node, std::string file, std::string prefix)
+      : node_(node), file_(std::move(file)), prefix_(std::move(prefix)) {}
   template <class T>
   T convert(const std::string& key) const {
     try {

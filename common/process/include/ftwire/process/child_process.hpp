@@ -16,7 +16,7 @@ class ChildProcess {
   /// Starts argv[0] (a path) with the given arguments and extra environment "K=V" entries.
   /// stdout/stderr go to files in `log_dir` (a fresh temporary directory if empty), named
   /// `<log_name>.stdout` / `.stderr`.
-  explicit ChildProcess(std::vector<std::string> argv, std::vector<std::string> env = {},
+  explicit ChildProcess(std::vector<std::string> argv, const std::vector<std::string>& env = {},
                         const std::string& log_dir = "", const std::string& log_name = "child");
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
