@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/identification/persistence.hpp"
 #include "ftwire/service/logging.hpp"

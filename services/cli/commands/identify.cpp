@@ -40,12 +40,12 @@
 
 #include "command_registry.hpp"
 #include "dds_options.hpp"
-#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/identification/csv.hpp"
 #include "ftwire/identification/estimator.hpp"
 #include "ftwire/identification/excitation.hpp"
@@ -231,14 +231,14 @@ int run_excite(const ExciteArgs& args, std::uint64_t seed) {
                                                      if (m.moving()) at_rest.clear();
                                                      arm = m;
                                                    });
-  dds::Subscriber<msg::WireStatePubSubType> state_sub(participant, dds::topics::kWireState,
-                                                      dds::Role::kSensorStream,
-                                                      [&](const msg::WireState& m, const dds::SampleMeta&) {
-                                                        const geometry::Vec6 a = dds::from_array(m.a());
-                                                        if (!estimation::wire_flags::is_valid(m.flags()) || !a.allFinite()) return;
-                                                        std::lock_guard lock(mutex);
-                                                        if (arm && !arm->moving()) at_rest.push_back(a);
-                                                      });
+  dds::Subscriber<msg::WireStatePubSubType> state_sub(
+      participant, dds::topics::kWireState, dds::Role::kSensorStream,
+      [&](const msg::WireState& m, const dds::SampleMeta&) {
+        const geometry::Vec6 a = dds::from_array(m.a());
+        if (!estimation::wire_flags::is_valid(m.flags()) || !a.allFinite()) return;
+        std::lock_guard lock(mutex);
+        if (arm && !arm->moving()) at_rest.push_back(a);
+      });
   dds::Subscriber<msg::WireParamsPubSubType> params_sub(participant, dds::topics::kParams,
                                                         dds::Role::kLatched);
   dds::Publisher<msg::GripperCommandPubSubType> command_pub(participant, dds::topics::kGripperCommand,

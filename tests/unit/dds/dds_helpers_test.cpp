@@ -282,8 +282,10 @@ TEST(Profiles, ShippedXmlProfilesLoadAndCarryTraffic) {
     std::string error;
     auto p = Participant::create(pc, &error);
     ASSERT_TRUE(p) << file << ": " << error;
-    Subscriber<wire_msgs::msg::WireStatePubSubType> in(p, std::string("rt/test/profiles") + file, Role::kReliable);
-    Publisher<wire_msgs::msg::WireStatePubSubType> out(p, std::string("rt/test/profiles") + file, Role::kReliable);
+    Subscriber<wire_msgs::msg::WireStatePubSubType> in(p, std::string("rt/test/profiles") + file,
+                                                       Role::kReliable);
+    Publisher<wire_msgs::msg::WireStatePubSubType> out(p, std::string("rt/test/profiles") + file,
+                                                       Role::kReliable);
     ASSERT_TRUE(out.wait_for_readers(1, 10s)) << file;
     wire_msgs::msg::WireState m;
     m.seq(42);
