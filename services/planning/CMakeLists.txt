@@ -3,5 +3,5 @@ if(NOT TARGET ftwire_planning OR NOT TARGET ftwire_rod)
   return()
 endif()
 ftwire_add_executable(ftwire-plan SOURCES main.cpp plan_service.cpp
-  DEPS ftwire::service ftwire::planning ftwire::dds ftwire::rod spdlog::spdlog Threads::Threads)
+  DEPS ftwire::service ftwire::planning ftwire::bridge ftwire::dds ftwire::rod spdlog::spdlog Threads::Threads)
 target_include_directories(ftwire-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -40,25 +40,28 @@ wire_msgs::msg::Scene to_msg(const collision::Scene& scene) {
 std::optional<collision::Scene> from_msg(const wire_msgs::msg::Scene& msg, std::string* error) {
   collision::Scene scene;
   scene.name = msg.header().frame_id();
+  int k = 0;
   for (const auto& w : msg.obstacles()) {
+    const std::string id = w.id().empty() ? "obstacle " + std::to_string(k) : w.id();
+    ++k;
     const auto pose = dds::from_msg(w.pose());
     collision::Obstacle o;
     switch (w.kind()) {
       case wire_msgs::msg::Obstacle_Constants::BOX:
-        o = collision::Obstacle::box(w.id(), {w.size().x(), w.size().y(), w.size().z()}, pose);
+        o = collision::Obstacle::box(id, {w.size().x(), w.size().y(), w.size().z()}, pose);
         break;
       case wire_msgs::msg::Obstacle_Constants::CYLINDER:
-        o = collision::Obstacle::cylinder(w.id(), w.radius(), w.length(), pose);
+        o = collision::Obstacle::cylinder(id, w.radius(), w.length(), pose);
         break;
       case wire_msgs::msg::Obstacle_Constants::SPHERE:
-        o = collision::Obstacle::sphere(w.id(), w.radius(), pose);
+        o = collision::Obstacle::sphere(id, w.radius(), pose);
         break;
       default:
-        if (error != nullptr) *error = "obstacle '" + w.id() + "': unknown kind " + std::to_string(w.kind());
+        if (error != nullptr) *error = "obstacle '" + id + "': unknown kind " + std::to_string(w.kind());
         return std::nullopt;
     }
     if (!pose.matrix().allFinite()) {
-      if (error != nullptr) *error = "obstacle '" + w.id() + "': non-finite pose";
+      if (error != nullptr) *error = "obstacle '" + id + "': non-finite pose";
       return std::nullopt;
     }
     scene.obstacles.push_back(o);

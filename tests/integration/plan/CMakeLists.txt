@@ -3,7 +3,7 @@ if(NOT TARGET ftwire-plan)
   return()
 endif()
 ftwire_add_gtest(plan_service_test SOURCES plan_service_test.cpp
-  DEPS ftwire::planning ftwire::rod ftwire::collision ftwire::dds ftwire_test_support nlohmann_json::nlohmann_json
+  DEPS ftwire::bridge ftwire::planning ftwire::rod ftwire::collision ftwire::dds ftwire_test_support nlohmann_json::nlohmann_json
   LABELS integration planning TIMEOUT 150)
 target_include_directories(plan_service_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning)
 add_dependencies(plan_service_test ftwire-plan)
