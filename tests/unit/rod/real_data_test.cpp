@@ -14,7 +14,7 @@ namespace ftwire::rod {
 namespace {
 
 TEST(RodRealData, Nitinol2mmShapeFitAtMarkers) {
-  const std::string path = FTWIRE_SOURCE_DIR "/../shared/data/nitinol-2mm-820/samples.csv";
+  const std::string path = FTWIRE_DATA_DIR "/nitinol-2mm-820/samples.csv";
   std::ifstream in(path);
   if (!in) GTEST_SKIP() << "data not found: " << path;
   std::string line;

@@ -259,7 +259,7 @@ TEST(CalibrationProcedure, ReadsRecordingCsv) {
 }
 
 TEST(CalibrationProcedure, ReadsSharedNitinolRecording) {
-  const std::string path = FTWIRE_SOURCE_DIR "/../shared/data/nitinol-2mm-820/samples.csv";
+  const std::string path = FTWIRE_DATA_DIR "/nitinol-2mm-820/samples.csv";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
   std::vector<CalibrationRecord> recs;
   ASSERT_EQ(read_calibration_csv(path, recs), std::nullopt);
