@@ -2,7 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -45,24 +45,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::vector<std:
   const std::string dir = log_dir.empty() ? temp_dir("child") : log_dir;
   out_path_ = dir + "/" + log_name + ".stdout";
   err_path_ = dir + "/" + log_name + ".stderr";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  // Children start with default signal handling and an empty mask.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  sigset_t def;
-  sigemptyset(&def);
-  sigaddset(&def, SIGINT);
-  sigaddset(&def, SIGTERM);
-  posix_spawnattr_setsigdefault(&attr, &def);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-
+  // Everything the child needs is prepared before fork(): after it only async-signal-safe calls.
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
   for (auto& a : argv) args.push_back(a.data());
@@ -74,9 +57,48 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::vector<std:
   envp.reserve(envs.size() + 1);
   for (auto& e : envs) envp.push_back(e.data());
   envp.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, argv[0].c_str(), &actions, &attr, args.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
+  const int out_fd = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err_fd = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int null_fd = open("/dev/null", O_RDONLY | O_CLOEXEC);
+  int report[2] = {-1, -1};  // exec failure reported through a close-on-exec pipe
+  if (out_fd < 0 || err_fd < 0 || null_fd < 0 || pipe2(report, O_CLOEXEC) != 0) {
+    for (int fd : {out_fd, err_fd, null_fd, report[0], report[1]}) {
+      if (fd >= 0) close(fd);
+    }
+    throw std::runtime_error("cannot start " + argv[0] + ": cannot open its log files in " + dir);
+  }
+  const pid_t parent = getpid();
+  pid_ = fork();
+  if (pid_ == 0) {
+    // The child dies with its parent (also when the parent is SIGKILLed), so an interrupted
+    // demo or test never leaves services running on its DDS domain.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    dup2(null_fd, 0);
+    dup2(out_fd, 1);
+    dup2(err_fd, 2);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    execve(args[0], args.data(), envp.data());
+    const int e = errno;
+    [[maybe_unused]] const auto n = write(report[1], &e, sizeof e);
+    _exit(127);
+  }
+  close(out_fd);
+  close(err_fd);
+  close(null_fd);
+  close(report[1]);
+  int child_errno = 0;
+  const auto got = read(report[0], &child_errno, sizeof child_errno);
+  close(report[0]);
+  const int rc = pid_ < 0 ? errno : (got == static_cast<ssize_t>(sizeof child_errno) ? child_errno : 0);
+  if (rc != 0 && pid_ > 0) {
+    waitpid(pid_, nullptr, 0);
+    exit_code_ = 127;
+  }
   if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
 }
 

@@ -34,6 +34,7 @@ void CollisionDetector::reset() {
   armed_ = true;
   had_event_ = false;
   last_magnitude_ = 0.0;
+  last_unpredicted_motion_ns_.reset();
 }
 
 Vec6 CollisionDetector::normalise(const Vec6& w) const {
@@ -53,6 +54,7 @@ std::optional<CollisionEvent> CollisionDetector::update(const ProcessedSample& s
   // skipped sample so that later differences stay consistent.
   const bool have_pred = hint.predicted_delta && hint.predicted_delta->allFinite();
   if (have_pred) cumulative_pred_ += normalise(*hint.predicted_delta);
+  if (hint.arm_moving && !have_pred) last_unpredicted_motion_ns_ = s.stamp_ns;
   if ((s.flags & config_.ignore_flags) != 0 || !s.wrench.allFinite()) return std::nullopt;
 
   const auto window_ns = static_cast<std::int64_t>(config_.window_s * 1e9);
@@ -63,7 +65,10 @@ std::optional<CollisionEvent> CollisionDetector::update(const ProcessedSample& s
     const Entry& ref = history_.front();
     const Vec6 measured = cur.a_hat - ref.a_hat;
     const Vec6 unexplained = measured - (cur.pred_hat - ref.pred_hat);
-    const double theta = (hint.arm_moving && !have_pred) ? config_.threshold_moving : config_.threshold;
+    // The jump cur − ref spans [ref.t, cur.t]: unexplained motion anywhere in it (not only in
+    // the current sample — the arm may have just stopped) gets the larger threshold.
+    const bool motion_in_window = last_unpredicted_motion_ns_ && *last_unpredicted_motion_ns_ >= ref.t;
+    const double theta = motion_in_window ? config_.threshold_moving : config_.threshold;
     last_magnitude_ = unexplained.norm();
     const bool holdoff_over =
         !had_event_ || static_cast<double>(s.stamp_ns - last_event_ns_) >= config_.holdoff_s * 1e9;

@@ -21,6 +21,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "command_registry.hpp"
@@ -53,9 +54,21 @@ struct DemoOptions {
   bool quick = false;
   std::string preset = "nitinol-3mm-820";
   int domain = -1;
-  int goals = 0;                  ///< 0 = 2 (quick) or 4
-  bool raw_sensor = false;        ///< keep the sensor's cross-talk and non-linearity (uncalibrated)
-  std::string cost = "absolute";  ///< identification cost
+  int goals = 0;            ///< 0 = 2 (quick) or 4
+  bool raw_sensor = false;  ///< keep the sensor's cross-talk and non-linearity (uncalibrated)
+  /// Identification cost. `differential` (fit δa between rest poses) by default: the simulated
+  /// wire has gravity, which the gravity-free model cannot explain; its wrench is nearly the same
+  /// at nearby rest poses and largely cancels in the differences, while the absolute cost absorbs
+  /// it into c1 (measured, Nitinol 3 mm: c1 off by 11…14 % absolute, by ≤ 3 % differential).
+  std::string cost = "differential";
+  /// Excitation: poses (0 = 10 quick, 14 full) within max_translation / max_rotation of the start
+  /// pose. 6 poses in 0.06 m / 0.35 rad left c1 (torsion) poorly observed: σ_c1 ≈ 2.4 % and no
+  /// convergence; 10 poses in 0.1 m / 0.6 rad converge in about 13 s with all four within 2 %.
+  int poses = 0;
+  double max_translation = 0.1;   ///< m
+  double max_rotation = 0.6;      ///< rad
+  bool round = false;             ///< identify with c2 = c3 (the wire's cross-section is round)
+  std::vector<double> initial_b;  ///< start pose of the second gripper: x y z (m) roll pitch yaw (rad)
 };
 
 /// Thrown to end the demo early (interrupt, dead child, timeout); the message is the reason.
@@ -69,6 +82,7 @@ class Demo {
   int run();
 
  private:
+  void open_domain();
   void write_config();
   void start_children();
   void check();
@@ -109,6 +123,49 @@ class Demo {
 const std::vector<std::string> kServices = {"ftwire-sim", "ftwire-sensing", "ftwire-shape", "ftwire-identify",
                                             "ftwire-arm"};
 
+// The domain must be ours alone: services left on it by another run (a demo killed without
+// cleanup, another user's demo with the same seed) would interleave their raw wrench, wire state
+// and arm state with ours — the sensing spike test then flags almost every sample, and commands
+// reach both worlds. A domain is free when no Health writer is discovered on it within 3 s.
+void Demo::open_domain() {
+  const bool fixed = opt_.domain >= 0;
+  const int first = fixed ? opt_.domain : 180 + static_cast<int>(opt_.seed % 50);
+  for (int attempt = 0; attempt < (fixed ? 1 : 50); ++attempt) {
+    check();
+    const int d = fixed ? first : 180 + (first - 180 + attempt) % 50;
+    dds::ParticipantConfig pc;
+    pc.domain_id = d;
+    pc.name = client_;
+    std::string error;
+    participant_ = dds::Participant::create(pc, &error);
+    if (!participant_) throw Abort("middleware error: " + error);
+    health_ =
+        std::make_unique<decltype(health_)::element_type>(participant_, topics::kHealth, dds::Role::kHealth);
+    // Discovery takes up to a couple of seconds: busy as soon as a Health writer is matched or a
+    // sample arrives.
+    const auto t_probe = std::chrono::steady_clock::now();
+    bool busy = false;
+    while (!busy && std::chrono::steady_clock::now() - t_probe < 3s) {
+      busy = health_->matched() > 0 || health_->received() > 0;
+      if (!busy) std::this_thread::sleep_for(50ms);
+    }
+    if (!busy) {
+      rec_.domain = d;
+      return;
+    }
+    health_->wait_for_count(1, 1500ms);  // to name the service
+    const auto heard = health_->take_all();
+    const std::string who = heard.empty() ? std::string("a service") : heard.front().service();
+    health_.reset();
+    participant_.reset();
+    if (fixed)
+      throw Abort("DDS domain " + std::to_string(d) + " is in use (" + who +
+                  " is running there, left by another run?); pick another --domain");
+    say("DDS domain " + std::to_string(d) + " is in use (" + who + " is running there), trying the next");
+  }
+  throw Abort("no free DDS domain in 180..229");
+}
+
 void Demo::write_config() {
   sim::Wire w;
   try {
@@ -118,12 +175,23 @@ void Demo::write_config() {
   }
   rec_.c_true = {w.c.x(), w.c.y(), w.c.z()};
   rec_.L_true = w.L;
+  std::string initial_b;
+  if (opt_.initial_b.size() == 6) {
+    const auto& q = opt_.initial_b;
+    std::ostringstream os;
+    os << "    initial_b: {position: [" << q[0] << ", " << q[1] << ", " << q[2] << "], rpy: [" << q[3] << ", "
+       << q[4] << ", " << q[5] << "]}\n";
+    initial_b = os.str();
+  }
+  // ArmState goes out at truth_rate_hz; ftwire-shape's collision test reads its `moving` flag:
+  // 50 Hz keeps that flag within 20 ms of the arm (at 20 Hz, up to 50 ms late).
   std::ofstream c(cfg_);
   c << "# Written by `ftwire demo`: every service on a private DDS domain.\n"
     << "dds: {domain_id: " << rec_.domain << "}\n"
-    << "ftwire-sim:\n  mode: realtime\n  tick: 0.01\n  truth_rate_hz: 20\n"
+    << "ftwire-sim:\n  mode: realtime\n  tick: 0.01\n  truth_rate_hz: 50\n"
     << "  world:\n    seed: " << opt_.seed << "\n    wire: {preset: " << opt_.preset << "}\n"
     << "    truth_points: 41\n"
+    << initial_b
     // A calibrated sensor (as the control experiment of the thesis): what a calibration leaves
     // is noise, drift and spikes; cross-talk and the quadratic non-linearity are calibrated out.
     << (opt_.raw_sensor ? ""
@@ -140,8 +208,14 @@ void Demo::write_config() {
     << "ftwire-shape:\n  points: 41\n  nominal: {c: [" << w.c.x() << ", " << w.c.y() << ", " << w.c.z()
     << "], length: " << w.L << "}\n"
     << "ftwire-identify:\n  state_file: " << dir_ << "/identify-state.json\n"
-    << "  estimator: {cost: " << opt_.cost << "}\n"
-    << "ftwire-arm: {}\n";
+    << "  estimator: {cost: " << opt_.cost
+    << (opt_.round ? ", round: true}\n" : "}\n")
+    // The stop rule must sit above the noise of the averaged wire state: with the sensor's
+    // 0.05 N force noise (≈ 0.12 normalised units per axis for this wire) a 5-sample mean
+    // scatters by ~0.05–0.15, so ε = 0.02 was reached only by a lucky dip (a goal ran out of its
+    // 200 steps hovering at 0.04–0.16). 10 samples and ε = 0.05 (≈ 5 mm of shape here; the demo
+    // passes at 30 mm).
+    << "ftwire-arm: {samples: 10, tolerance: 0.05}\n";
   if (!c) throw Abort("cannot write " + cfg_);
 }
 
@@ -149,7 +223,9 @@ void Demo::start_children() {
   const std::string bin = process::executable_dir();
   std::filesystem::create_directories(dir_ + "/logs");
   for (const auto& name : kServices) {
-    const std::string exe = bin + "/" + name;
+    std::string exe = bin;
+    exe += "/";
+    exe += name;
     if (!std::filesystem::exists(exe)) throw Abort("missing binary " + exe + " (build the project first)");
     children_.emplace_back(
         name, std::make_unique<process::ChildProcess>(std::vector<std::string>{exe, "--config", cfg_},
@@ -230,6 +306,10 @@ void Demo::identify() {
   // The excitation's stability check uses nominal parameters 10 % off the truth: the demo does
   // not know the wire.
   std::snprintf(nominal, sizeof nominal, "%.6g", rec_.c_true[1] * 1.1);
+  const std::string poses = std::to_string(opt_.poses > 0 ? opt_.poses : (opt_.quick ? 10 : 14));
+  // After the last pose no new sample comes: a longer wait only delays the demo (the latched
+  // estimate is used either way).
+  const std::string timeout = opt_.quick ? "10" : "20";
   process::ChildProcess ex({bin + "/ftwire",
                             "identify",
                             "--excite",
@@ -238,9 +318,9 @@ void Demo::identify() {
                             "--seed",
                             std::to_string(opt_.seed),
                             "--poses",
-                            opt_.quick ? "6" : "10",
+                            poses,
                             "--timeout",
-                            "30",
+                            timeout,
                             "--nominal-c",
                             nominal,
                             nominal,
@@ -248,9 +328,9 @@ void Demo::identify() {
                             "--nominal-length",
                             std::to_string(rec_.L_true * 1.05),
                             "--max-translation",
-                            "0.06",
+                            std::to_string(opt_.max_translation),
                             "--max-rotation",
-                            "0.35"},
+                            std::to_string(opt_.max_rotation)},
                            {}, dir_ + "/logs", "identify-excite");
   say("identification: exciting the wire (ftwire identify --excite)");
   while (!ex.wait(0ms)) {
@@ -320,6 +400,7 @@ double rms_mm(const std::vector<demo::Point3>& a, const std::vector<demo::Point3
 template <class Seq>
 std::vector<demo::Point3> to_points(const Seq& seq) {
   std::vector<demo::Point3> out;
+  out.reserve(seq.size());
   for (const auto& p : seq) out.push_back({p.x(), p.y(), p.z()});
   return out;
 }
@@ -416,10 +497,11 @@ void Demo::reach_goals() {
 
 void Demo::stop_children() {
   // Reverse start order: the arm first, the simulator last.
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it) it->second->signal(SIGTERM);
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
-    const int rc = it->second->terminate(10s);
-    if (rc != 0 && rec_.failure.empty()) rec_.failure = it->first + " exited with code " + std::to_string(rc);
+  for (std::size_t i = children_.size(); i-- > 0;) children_[i].second->signal(SIGTERM);
+  for (std::size_t i = children_.size(); i-- > 0;) {
+    const auto& [name, child] = children_[i];
+    const int rc = child->terminate(10s);
+    if (rc != 0 && rec_.failure.empty()) rec_.failure = name + " exited with code " + std::to_string(rc);
   }
   children_.clear();
 }
@@ -438,15 +520,8 @@ int Demo::run() {
   rec_.shape_threshold_mm = 30.0;
   rec_.param_threshold = 0.10;
   try {
+    open_domain();
     write_config();
-    dds::ParticipantConfig pc;
-    pc.domain_id = rec_.domain;
-    pc.name = client_;
-    std::string error;
-    participant_ = dds::Participant::create(pc, &error);
-    if (!participant_) throw Abort("middleware error: " + error);
-    health_ =
-        std::make_unique<decltype(health_)::element_type>(participant_, topics::kHealth, dds::Role::kHealth);
     state_ = std::make_unique<decltype(state_)::element_type>(
         participant_, topics::kWireState, dds::Role::kSensorStream,
         [this](const wire_msgs::msg::WireState& s, const dds::SampleMeta&) {
@@ -540,10 +615,20 @@ FTWIRE_COMMAND("demo", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--seed", o->seed, "seed of the world, the excitation and the goals");
   app.add_flag("--quick", o->quick, "reduced form (2 goals, short excitation), under two minutes");
   app.add_option("--preset", o->preset, "wire preset of the simulated world");
-  app.add_option("--domain", o->domain, "DDS domain id (default 180 + seed % 50)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", o->domain, "DDS domain id (default: the first free one from 180 + seed % 50)")
+      ->check(CLI::Range(0, 232));
   app.add_flag("--raw-sensor", o->raw_sensor, "uncalibrated sensor (cross-talk and non-linearity left in)");
   app.add_option("--cost", o->cost, "identification cost")
       ->check(CLI::IsMember({"absolute", "differential"}));
+  app.add_option("--poses", o->poses, "excitation poses (default 10 quick, 14 full)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--max-translation", o->max_translation, "excitation workspace, m")
+      ->check(CLI::Range(0.005, 0.3));
+  app.add_option("--max-rotation", o->max_rotation, "excitation workspace, rad")
+      ->check(CLI::Range(0.02, 1.5));
+  app.add_flag("--round", o->round, "identify a round wire (c2 = c3)");
+  app.add_option("--initial-b", o->initial_b, "start pose of the second gripper: x y z roll pitch yaw")
+      ->expected(6);
   app.add_option("--goals", o->goals, "number of goals (default 2 quick, 4 full)")->check(CLI::Range(1, 50));
   return [o] { return Demo(*o).run(); };
 });

@@ -200,6 +200,7 @@ bool write_outputs(const Record& r, const std::string& dir, std::string* error) 
              view == 0 ? "y (m)" : "z (m)");
       auto proj = [&](const std::vector<Point3>& ps) {
         std::vector<std::pair<double, double>> xy;
+        xy.reserve(ps.size());
         for (const auto& q : ps) xy.emplace_back(q.x, view == 0 ? q.y : q.z);
         return xy;
       };

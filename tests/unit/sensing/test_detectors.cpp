@@ -105,6 +105,29 @@ TEST(CollisionDetector, ArmMotionExplainedByPredictionOrLargerThreshold) {
   }
 }
 
+TEST(CollisionDetector, MotionThatJustEndedKeepsTheMovingThreshold) {
+  // The arm moves (no prediction) and stops; the wire is at rest afterwards. The jump over the
+  // 50 ms window right after the stop still spans the motion (≈ 2.4 units < threshold_moving)
+  // and must not be judged with the arm-still threshold (1 unit).
+  Stream st;
+  const Vec6 rate = (Vec6() << 0.0, 0.0, 0.0, 4.0, 0.0, 0.0).finished();  // N/s
+  CollisionDetector d(nitinol());
+  int events = 0;
+  Vec6 w = Vec6::Zero();
+  for (int k = 0; k < 100; ++k) {
+    const bool moving = k >= 20 && k < 40;
+    if (moving) w += rate * 0.01;
+    MotionHint h;
+    h.arm_moving = moving;
+    events += d.update(ps(k * 10 * kMs, st.at(w)), h) ? 1 : 0;
+  }
+  EXPECT_EQ(events, 0);
+  // Once the window has passed the motion, the still threshold applies again.
+  const Vec6 hit = (Vec6() << 0, 0, 0, 0.0, 0.15, 0.0).finished();  // ≈ 1.8 units
+  for (int k = 100; k < 110; ++k) events += d.update(ps(k * 10 * kMs, st.at(w + hit))) ? 1 : 0;
+  EXPECT_EQ(events, 1);
+}
+
 TEST(CollisionDetector, IgnoresFlaggedSamples) {
   CollisionDetector d(nitinol());
   Stream st;

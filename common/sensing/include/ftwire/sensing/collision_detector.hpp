@@ -30,9 +30,11 @@ struct CollisionConfig {
   double force_scale_n = 0.055 / (0.82 * 0.82);  ///< N per normalised unit (c2/L²)
   double window_s = 0.05;                        ///< span of the jump test, s
   double threshold = 1.0;                        ///< |e| threshold, normalised (arm still / predicted)
-  double threshold_moving = 3.0;                 ///< arm moving without a prediction, normalised
-  double rearm_fraction = 0.5;                   ///< re-arm below this fraction of θ (0, 1]
-  double holdoff_s = 0.5;                        ///< minimum time between two events, s
+  /// Arm moving without a prediction, normalised; also applies until window_s after such motion
+  /// (the jump over the window still contains it).
+  double threshold_moving = 3.0;
+  double rearm_fraction = 0.5;  ///< re-arm below this fraction of θ (0, 1]
+  double holdoff_s = 0.5;       ///< minimum time between two events, s
   std::uint32_t ignore_flags = kFlagNonFinite | kFlagSpike | kFlagStale | kFlagNoOrientation;
 
   /// Scales from the wire's bending stiffness c2 (N·m²) and length L (m).
@@ -83,6 +85,9 @@ class CollisionDetector {
   std::int64_t last_event_ns_ = 0;
   bool had_event_ = false;
   double last_magnitude_ = 0.0;
+  /// Stamp of the last sample with the arm moving and no prediction: until the window has passed
+  /// it, the jump spans motion and is judged with threshold_moving.
+  std::optional<std::int64_t> last_unpredicted_motion_ns_;
 };
 
 }  // namespace ftwire::sensing
