@@ -330,12 +330,12 @@ void IdentifyService::run() {
     std::vector<id::Sample> batch(inbox_.begin(), inbox_.end());
     inbox_.clear();
     lock.unlock();
-    process(std::move(batch));
+    process(batch);
     lock.lock();
   }
 }
 
-void IdentifyService::process(std::vector<id::Sample> batch) {
+void IdentifyService::process(const std::vector<id::Sample>& batch) {
   for (const auto& s : batch) {
     if (auto why = estimator_->add_sample(s)) {
       rejected_samples_.fetch_add(1, std::memory_order_relaxed);

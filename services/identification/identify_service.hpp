@@ -85,7 +85,7 @@ class IdentifyService final : public service::Service {
   void on_command(const wire_msgs::msg::ServiceCommand& c);
   void reply(const Command& c, bool ok, const std::string& message);
   void run();  ///< worker thread
-  void process(std::vector<identification::Sample> batch);
+  void process(const std::vector<identification::Sample>& batch);
   void do_reset(const Command& c);
   void publish(const identification::Estimate& e);
   void persist();

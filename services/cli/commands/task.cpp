@@ -112,7 +112,8 @@ std::vector<double> numbers(const json& j, std::size_t n, const std::string& wha
     throw InputError(what + " must be an array of " + std::to_string(n) + " numbers");
   }
   std::vector<double> v;
-  for (std::size_t i = 0; i < j.size(); ++i) v.push_back(finite_number(j[i], what));
+  v.reserve(j.size());
+  for (const auto& x : j) v.push_back(finite_number(x, what));
   return v;
 }
 
