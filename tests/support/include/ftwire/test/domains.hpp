@@ -14,7 +14,12 @@ inline constexpr int kShape = 122;           ///< tests/integration/shape
 inline constexpr int kIdentify = 123;        ///< tests/integration/identify
 inline constexpr int kArm = 124;             ///< tests/integration/arm
 inline constexpr int kPlan = 125;            ///< tests/integration/plan
-inline constexpr int kE2e = 130;             ///< tests/e2e
+inline constexpr int kIdentifyChain = 126;   ///< tests/integration/identify sim → sensing → identify
+inline constexpr int kE2e = 130;             ///< tests/e2e demo
+inline constexpr int kE2eControl = 131;      ///< tests/e2e experiment control
+inline constexpr int kE2ePlan = 132;         ///< tests/e2e experiment plan (narrow passage)
+inline constexpr int kE2eCalibrate = 133;    ///< tests/e2e calibrate
 inline constexpr int kLatencyBench = 140;    ///< tests/bench/latency (sensing → shape chain)
+inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 
 }  // namespace ftwire::test::domain
