@@ -8,8 +8,6 @@
 /// a seed the solve starts from the gravity-free solution (common/sim equilibrium.hpp,
 /// solve_cold). A bad line is answered by {"error": "..."} and makes the exit code 2 once all
 /// lines are answered.
-#include <cmath>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -17,6 +15,7 @@
 #include "command_registry.hpp"
 #include "ftwire/sim/equilibrium.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "json_lines.hpp"
 
 namespace ftwire::cli {
 namespace {
@@ -27,38 +26,10 @@ using sim::Pose;
 using sim::Vec3;
 using sim::Vec6;
 
-double number(const json& j, const std::string& what) {
-  if (!j.is_number()) throw std::invalid_argument("\"" + what + "\" must be a number");
-  const double x = j.get<double>();
-  if (!std::isfinite(x)) throw std::invalid_argument("\"" + what + "\" must be finite");
-  return x;
-}
-
-template <int N>
-Eigen::Matrix<double, N, 1> vec(const json& in, const char* key) {
-  const json& j = in.at(key);
-  if (!j.is_array() || j.size() != N)
-    throw std::invalid_argument(std::string("\"") + key + "\" must be an array of " + std::to_string(N) +
-                                " numbers");
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v(i) = number(j[static_cast<std::size_t>(i)], key);
-  return v;
-}
-
 Pose pose(const json& in, const char* key) {
-  const json& j = in.at(key);
-  if (!j.is_array() || j.size() != 4)
-    throw std::invalid_argument(std::string("\"") + key + "\" must be a 4x4 matrix (array of 4 rows)");
-  Mat4 T;
-  for (std::size_t i = 0; i < 4; ++i) {
-    if (!j[i].is_array() || j[i].size() != 4)
-      throw std::invalid_argument(std::string("\"") + key + "\" must be a 4x4 matrix (array of 4 rows)");
-    for (std::size_t k = 0; k < 4; ++k)
-      T(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = number(j[i][k], key);
-  }
+  const Mat4 T = json_matrix4(in, key);
   const sim::Mat3 R = T.topLeftCorner<3, 3>();
-  if ((R.transpose() * R - sim::Mat3::Identity()).norm() > 1e-6 || R.determinant() < 0.0 ||
-      (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+  if ((R.transpose() * R - sim::Mat3::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
     throw std::invalid_argument(std::string("\"") + key + "\" is not a rigid transform");
   Pose P = Pose::Identity();
   P.matrix() = T;
@@ -76,11 +47,11 @@ sim::Wire wire(const json& in) {
       if (!in.contains(k))
         throw std::invalid_argument(std::string("missing \"") + k + "\" (or give \"preset\")");
   }
-  if (in.contains("c")) w.c = vec<3>(in, "c");
-  if (in.contains("L")) w.L = number(in.at("L"), "L");
-  if (in.contains("rho_a")) w.rho_a = number(in.at("rho_a"), "rho_a");
-  if (in.contains("u_rest")) w.u_rest = vec<3>(in, "u_rest");
-  if (in.contains("radius")) w.radius = number(in.at("radius"), "radius");
+  if (in.contains("c")) w.c = json_vector<3>(in, "c");
+  if (in.contains("L")) w.L = json_number(in.at("L"), "L");
+  if (in.contains("rho_a")) w.rho_a = json_number(in.at("rho_a"), "rho_a");
+  if (in.contains("u_rest")) w.u_rest = json_vector<3>(in, "u_rest");
+  if (in.contains("radius")) w.radius = json_number(in.at("radius"), "radius");
   if (auto e = w.validate()) throw std::invalid_argument(*e);
   return w;
 }
@@ -95,23 +66,17 @@ json equilibrium(const json& in) {
   }
   const sim::Wire w = wire(in);
   const Vec3 g_world =
-      in.contains("gravity") ? Vec3(vec<3>(in, "gravity")) : Vec3(0, 0, -sim::kStandardGravity);
+      in.contains("gravity") ? Vec3(json_vector<3>(in, "gravity")) : Vec3(0, 0, -sim::kStandardGravity);
   const Pose base = in.contains("base") ? pose(in, "base") : Pose::Identity();
   if (!in.contains("b")) throw std::invalid_argument("missing \"b\"");
   const Pose b = pose(in, "b");
-  int m = 50;
-  if (in.contains("points")) {
-    const json& p = in.at("points");
-    if (!p.is_number_integer() || p.get<long>() < 2 || p.get<long>() > 100000)
-      throw std::invalid_argument("\"points\" must be an integer in [2, 100000]");
-    m = p.get<int>();
-  }
+  const int m = json_int_in(in, "points", 2, 100000, 50);
   if (b.translation().norm() > w.L)
     throw std::invalid_argument("\"b\" is farther from the base than the wire length");
   const Vec3 g = sim::gravity_in_base(base, g_world);
   sim::Equilibrium e;
   if (in.contains("seed")) {
-    const Vec6 seed = vec<6>(in, "seed");
+    const Vec6 seed = json_vector<6>(in, "seed");
     e = sim::solve_equilibrium(w, g, b, seed);
     if (!e.converged) {  // fall back: gravity homotopy from the gravity-free solution near the seed
       const sim::Equilibrium f = sim::solve_equilibrium(w, Vec3::Zero(), b, seed);
@@ -135,34 +100,12 @@ json equilibrium(const json& in) {
   return out;
 }
 
-int run_lines() {
-  std::string line;
-  bool any_error = false;
-  while (std::getline(std::cin, line)) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json out;
-    try {
-      const json in = json::parse(line);
-      if (!in.is_object()) throw std::invalid_argument("each line must be a JSON object");
-      out = equilibrium(in);
-    } catch (const json::exception& e) {
-      out = json{{"error", std::string("bad JSON: ") + e.what()}};
-      any_error = true;
-    } catch (const std::exception& e) {
-      out = json{{"error", e.what()}};
-      any_error = true;
-    }
-    std::cout << out.dump() << '\n' << std::flush;
-  }
-  return any_error ? 2 : 0;
-}
-
 std::function<int()> setup_sim(CLI::App& app) {
   app.description(
       "Simulated world (gravity-loaded wire) on JSON lines: equilibrium (schema: common/sim/README.md)");
   app.require_subcommand(1);
   auto* eq = app.add_subcommand("equilibrium", "tip pose b (+ wire, gravity, base) -> a, shape, stability");
-  return [eq]() -> int { return eq->parsed() ? run_lines() : 1; };
+  return [eq]() -> int { return eq->parsed() ? run_json_lines(&equilibrium) : 1; };
 }
 
 }  // namespace
