@@ -19,23 +19,35 @@ namespace {
 /// Singular set tolerance on the dimensionless |(â2, â3, â5, â6)|.
 constexpr double kSingularTolerance = 1e-9;
 
-/// Fixed-step Lie-group RK4 (fast transposed-variational path): advance by h; `partial`
-/// restarts from a stored state.
+/// Fixed-step Lie-group integrator (fast transposed-variational path, sixth-order
+/// lie_rk6_step_fast or fourth-order lie_rk4_step_fast): advance by h; `partial` restarts from
+/// a stored state.
 struct LieStepper {
   using State = LieState;
   RodCoefficients rc;
   bool variational = true;
+  bool sixth = true;
   static State initial(const Vec6& a) { return LieState::initial(a); }
+  void step(State& s, double h, bool var) const {
+    if (sixth) {
+      lie_rk6_step_fast(rc, h, s, var);
+    } else {
+      lie_rk4_step_fast(rc, h, s, var);
+    }
+  }
   bool advance(State& s, double h) {
-    lie_rk4_step_fast(rc, h, s, variational);
+    step(s, h, variational);
     return true;
   }
   State partial(const State& s0, double d) {
     State s = s0;
-    lie_rk4_step_fast(rc, d, s, true);
+    step(s, d, true);
     return s;
   }
 };
+
+/// Sagitta allowance of the self-intersection polyline, as a fraction of the wire diameter.
+constexpr double kSagittaFraction = 0.05;
 
 /// CVODE: one continuous adaptive run through the output grid; partial steps (root
 /// refinement) restart a fresh run from the stored state.
@@ -217,6 +229,12 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   const double h = p.L / total;
   const bool stab = opt.stability;
   const bool want_nodes = opt.self_intersection;
+  // Self-intersection polyline: the step nodes, each step split into node_sub chords (quintic
+  // Hermite points) so that the chord sagitta h²κ/8 stays below kSagittaFraction of the wire
+  // diameter, κ ≤ λ/L the curvature scale of the load (stability.hpp).
+  const double kappa = (load_scale(p, a) + (p.u_rest * p.L).norm()) / p.L;
+  const double h_node = std::sqrt(8.0 * kSagittaFraction * 2.0 * p.radius / kappa);
+  const int node_sub = want_nodes ? std::clamp(static_cast<int>(std::ceil(h / h_node)), 1, 64) : 1;
   const RodCoefficients rc = RodCoefficients::from(p);
   const Mat6 S = dimensionless_scale(p);
   using State = typename Stepper::State;
@@ -224,7 +242,7 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   State s_prev = s;
   std::vector<Vec3> nodes;
   if (want_nodes) {
-    nodes.reserve(static_cast<std::size_t>(total) + 1);
+    nodes.reserve(static_cast<std::size_t>(total) * static_cast<std::size_t>(node_sub) + 1);
     nodes.push_back(s.p);
   }
   const auto m = static_cast<std::size_t>(intervals) + 1;
@@ -236,12 +254,13 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   }
   if (opt.point_jacobians) {
     r.point_jacobians.reserve(m);
-    r.point_jacobians.push_back(Eigen::Matrix<double, 3, 6>::Zero());
+    r.point_jacobians.emplace_back(Eigen::Matrix<double, 3, 6>::Zero());
   }
   // Interpolated output: next output index and the jet at the previous node.
   int next_out = 1;
   const double dt_out = p.L / intervals;
-  Jet jet_prev = sub == 0 ? jet(rc, s.R, s.p, s.mu) : Jet{};
+  const bool want_jets = sub == 0 || node_sub > 1;
+  Jet jet_prev = want_jets ? jet(rc, s.R, s.p, s.mu) : Jet{};
   const double t_skip = stability_skip(load_scale(p, a)) * p.L;
   bool have_ref = false;
   double d_prev = 0.0;
@@ -265,7 +284,12 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
       return;
     }
     if (i == total) s.t = p.L;  // no round-off drift at the tip
-    if (want_nodes) nodes.push_back(s.p);
+    const Jet jet_cur = want_jets ? jet(rc, s.R, s.p, s.mu) : Jet{};
+    if (want_nodes) {
+      for (int k = 1; k < node_sub; ++k)
+        nodes.push_back(hermite5(jet_prev, jet_cur, h, double(k) / node_sub));
+      nodes.push_back(s.p);
+    }
     if (sub > 0) {
       if (i % sub == 0) {
         r.points.push_back(s.p);
@@ -273,7 +297,6 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
         if (opt.point_jacobians) r.point_jacobians.push_back(s.R * jac(s).template bottomRows<3>());
       }
     } else {
-      const Jet jet_cur = jet(rc, s.R, s.p, s.mu);
       const double t0 = (i - 1) * h;
       while (next_out < intervals && next_out * dt_out <= i * h) {
         const double frac = std::clamp((next_out * dt_out - t0) / h, 0.0, 1.0);
@@ -281,8 +304,8 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
         ++next_out;
       }
       if (i == total) r.points.push_back(s.p);
-      jet_prev = jet_cur;
     }
+    jet_prev = jet_cur;
     if (!stab) continue;
     const Mat6 Jh = jac(s).cwiseProduct(S);
     const double d = det6(Jh);
@@ -317,7 +340,8 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
     r.stable = have_ref && r.conjugate_points.empty() && !r.singular;
   }
   if (want_nodes)
-    r.self_intersecting = self_intersecting(nodes, h, 2.0 * p.radius, M_PI * 2.0 * p.radius + 2.0 * h);
+    r.self_intersecting =
+        self_intersecting(nodes, h / node_sub, 2.0 * p.radius, M_PI * 2.0 * p.radius + 2.0 * h / node_sub);
   r.ok = true;
 }
 
@@ -351,7 +375,13 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
   if (opt.stability || opt.point_jacobians) opt.jacobian = true;
   r.singular = is_singular(p, a);
   const int intervals = opt.points - 1;
-  const int wanted = opt.steps > 0 ? opt.steps : default_steps(p, a);
+  // Default grids: the sixth-order rule for kLieRk6; the (denser) fourth-order rule for
+  // kLieRk4 and as the output / sign-test grid of the CVODE reference.
+  const bool shape_only = !opt.jacobian && !opt.frames;
+  const int wanted = opt.steps > 0 ? opt.steps
+                     : opt.integrator == Integrator::kLieRk6
+                         ? (shape_only ? default_steps_shape(p, a) : default_steps(p, a))
+                         : default_steps_rk4(p, a);
   // Step grid. Frames, point Jacobians and the CVODE reference need state at the output points:
   // aligned grid (every sub-th step ends at one, at least `wanted` steps). Plain points with the
   // fixed-step integrator: exactly `wanted` steps, points interpolated (quintic Hermite).
@@ -370,7 +400,7 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
     integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
     if (!r.ok) r.error = st.error.empty() ? "CVODE failed" : st.error;
   } else {
-    LieStepper st{RodCoefficients::from(p), opt.jacobian};
+    LieStepper st{RodCoefficients::from(p), opt.jacobian, opt.integrator == Integrator::kLieRk6};
     integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
   }
   return r;

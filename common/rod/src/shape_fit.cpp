@@ -24,10 +24,12 @@ struct Model {
   double h = 0.0;  ///< arc spacing of the points, m
 };
 
-bool sample_model(const WireParams& p, const Vec6& a, int points, int steps, bool with_jac, Model& m) {
+bool sample_model(const WireParams& p, const Vec6& a, int points, int steps, bool with_jac, Model& m,
+                  Integrator integrator = Integrator::kLieRk6) {
   ForwardOptions o;
   o.points = points;
   o.steps = steps;
+  o.integrator = integrator;
   o.jacobian = with_jac;
   o.point_jacobians = with_jac;
   o.stability = false;
@@ -127,11 +129,11 @@ struct Lm {
 
 /// Levenberg–Marquardt (Nielsen's damping update) from â0.
 Lm levenberg_marquardt(const WireParams& p, const std::vector<Vec3>& markers, bool ordered, const Vec6& ah0,
-                       int points, int steps, int max_it) {
+                       int points, int steps, int max_it, Integrator integrator = Integrator::kLieRk6) {
   Lm out;
   out.ah = ah0;
   Model m;
-  if (!sample_model(p, denormalise(p, ah0), points, steps, true, m)) {
+  if (!sample_model(p, denormalise(p, ah0), points, steps, true, m, integrator)) {
     out.cost = std::numeric_limits<double>::infinity();
     return out;
   }
@@ -151,7 +153,7 @@ Lm levenberg_marquardt(const WireParams& p, const std::vector<Vec3>& markers, bo
     if (step.norm() < 1e-10 * (out.ah.norm() + 1e-6)) break;
     const Vec6 trial = out.ah + step;
     Model mt;
-    bool ok = sample_model(p, denormalise(p, trial), points, steps, true, mt);
+    bool ok = sample_model(p, denormalise(p, trial), points, steps, true, mt, integrator);
     Normal nt;
     if (ok) nt = assemble(p, mt, markers, ordered, true, nullptr);
     const double predicted = -(step.dot(n.g) + 0.5 * step.dot(n.H * step));
@@ -249,6 +251,8 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     const unsigned bases[6] = {2, 3, 5, 7, 11, 13};
     const int coarse_points = 33;
     const int coarse_steps = 32;
+    // The coarse model only ranks basins: the cheaper fourth-order step is enough there.
+    constexpr Integrator kCoarseIntegrator = Integrator::kLieRk4;
     // Unordered markers: the global stage runs on a nearest-neighbour chain from the marker
     // closest to the base (an ordering guess), the final LM below on the markers as given.
     std::vector<Vec3> chain = markers;
@@ -271,7 +275,7 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     cand.reserve(static_cast<std::size_t>(opt.global_samples) + 1);
     Model m;
     auto cost_of = [&](const Vec6& ah) {
-      if (!sample_model(p, denormalise(p, ah), coarse_points, coarse_steps, false, m))
+      if (!sample_model(p, denormalise(p, ah), coarse_points, coarse_steps, false, m, kCoarseIntegrator))
         return std::numeric_limits<double>::infinity();
       return assemble(p, m, chain, chain_ordered, false, nullptr).cost;
     };
@@ -293,8 +297,8 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     std::partial_sort(cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(n_best), cand.end(),
                       [](const auto& x, const auto& y) { return x.first < y.first; });
     for (std::size_t k = 0; k < n_best; ++k) {
-      const Lm r =
-          levenberg_marquardt(p, chain, chain_ordered, cand[k].second, coarse_points, coarse_steps, 15);
+      const Lm r = levenberg_marquardt(p, chain, chain_ordered, cand[k].second, coarse_points, coarse_steps,
+                                       15, kCoarseIntegrator);
       total_it += r.iterations;
       starts.emplace_back(r.cost, r.ah);
     }
@@ -316,11 +320,11 @@ FitResult fit_shape(const WireParams& p, const std::vector<Vec3>& markers, const
     const Vec6 st = starts[k].second;
     // One discretisation per LM run (the default step count depends on the load). The fit
     // needs frames and ∂p/∂a at the points, i.e. steps that end on them: the multiple of
-    // points − 1 nearest to half the default count (model error ≤ ~3e-6·L, README table — three
-    // orders below marker noise; the reported RMS uses the full default model).
+    // points − 1 nearest to the default (sixth-order) count (model error ≤ ~5e-7·L, README
+    // table — far below marker noise; the reported RMS uses the full default model).
     const int iv = opt.points - 1;
-    const int half = default_steps(p, denormalise(p, st)) / 2;
-    const int fine_steps = iv * std::max(1, (half + iv / 2) / iv);
+    const int wanted = default_steps(p, denormalise(p, st));
+    const int fine_steps = iv * std::max(1, (wanted + iv / 2) / iv);
     const Lm r = levenberg_marquardt(p, markers, opt.ordered, st, opt.points, fine_steps, opt.max_iterations);
     total_it += r.iterations;
     if (r.cost < fin.cost) fin = r;

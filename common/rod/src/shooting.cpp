@@ -44,7 +44,8 @@ ShootResult shoot(const WireParams& p, const Pose& b, const Vec6& seed, const Sh
   fo.self_intersection = false;
   // One discretisation for the whole solve (the default step count depends on the load, and a
   // jump in it between iterations would make the residual non-smooth).
-  if (fo.steps == 0) fo.steps = default_steps(p, seed);
+  if (fo.steps == 0)
+    fo.steps = fo.integrator == Integrator::kLieRk6 ? default_steps(p, seed) : default_steps_rk4(p, seed);
   // Newton in the dimensionless wrench â (normalise()), on the scaled residual, so that the
   // step norm and the line search mean the same thing for every wire.
   Vec6 ah = normalise(p, seed);

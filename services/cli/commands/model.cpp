@@ -53,11 +53,14 @@ json do_forward(const json& in) {
   rod::ForwardOptions o;
   o.points = json_int_in(in, "points", 2, 100000, o.points);
   if (in.contains("integrator")) {
-    const std::string s = in.at("integrator").get<std::string>();
+    const json& j = in.at("integrator");
+    const std::string s = j.is_string() ? j.get<std::string>() : "";
     if (s == "cvode") {
       o.integrator = rod::Integrator::kCvode;
-    } else if (s != "lie_rk4") {
-      throw std::invalid_argument("\"integrator\" must be \"lie_rk4\" or \"cvode\"");
+    } else if (s == "lie_rk4") {
+      o.integrator = rod::Integrator::kLieRk4;
+    } else if (s != "lie_rk6") {
+      throw std::invalid_argument("\"integrator\" must be \"lie_rk6\" (default), \"lie_rk4\" or \"cvode\"");
     }
   }
   if (rod::is_singular(p, a)) throw std::invalid_argument("a is in the singular set (a2, a3, a5, a6 ~ 0)");

@@ -40,32 +40,57 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 6; ++i) seed(i) *= s[i];
     sink = shoot(p, b, seed).residual;
   } else if (std::strcmp(what, "accuracy") == 0) {
-    // Error table of the fixed-step integrator against CVODE (rtol 1e-12): steps = f·λ.
-    const Vec6 hard[4] = {(Vec6() << 0.3, -0.2, 0.4, -2.0, 1.0, 0.7).finished(), strong,
-                          (Vec6() << -0.09, -0.67, -0.42, -4.2, 0.37, 3.6).finished(),
-                          (Vec6() << 0.2, 0.05, -0.1, 1.5, -0.3, 0.2).finished()};
-    for (const Vec6& a : hard) {
+    // README error table: default fixed-step paths (old kLieRk4 rule, new kLieRk6 rule)
+    // against CVODE at rtol 1e-10, m = 100 points: max position error along the rod / L,
+    // max frame error (Frobenius), dimensionless J(L) relative error.
+    const Vec6 table[6] = {moderate,
+                           (Vec6() << 0.3, -0.2, 0.4, -2.0, 1.0, 0.7).finished(),
+                           strong,
+                           (Vec6() << -0.09, -0.67, -0.42, -4.2, 0.37, 3.6).finished(),
+                           (Vec6() << 0.2, 0.05, -0.1, 1.5, -0.3, 0.2).finished(),
+                           (Vec6() << 2.0, 0.3, -0.4, -1.0, 2.0, 0.5).finished()};
+    for (const Vec6& a : table) {
       ForwardOptions ref;
-      ref.points = 2;
+      ref.points = 100;
+      ref.frames = true;
       ref.stability = false;
       ref.self_intersection = false;
       ref.integrator = Integrator::kCvode;
-      ref.rtol = 1e-12;
-      ref.atol = 1e-14;
+      ref.rtol = 1e-10;
+      ref.atol = 1e-12;
+      ref.steps = 99 * 8;
       const ForwardResult r0 = forward(p, a, ref);
-      const double lambda = load_scale(p, a);
-      std::printf("lambda %.2f default %d\n", lambda, default_steps(p, a));
-      for (double f : {8.0, 12.0, 16.0, 20.0, 24.0}) {
+      std::printf("a = (%g %g %g %g %g %g)  lambda %.2f\n", a(0), a(1), a(2), a(3), a(4), a(5),
+                  load_scale(p, a));
+      for (Integrator integ : {Integrator::kLieRk4, Integrator::kLieRk6}) {
         ForwardOptions oo = ref;
-        oo.integrator = Integrator::kLieRk4;
-        oo.steps = static_cast<int>(std::ceil(f * lambda));
+        oo.integrator = integ;
+        oo.steps = 0;
+        oo.frames = false;
         const ForwardResult r = forward(p, a, oo);
-        const auto e = ftwire::geometry::pose_error(r0.tip, r.tip);
+        oo.frames = true;
+        const ForwardResult rf = forward(p, a, oo);
+        double ep = 0.0;
+        double er = 0.0;
+        for (std::size_t k = 0; k < r.points.size(); ++k)
+          ep = std::max(ep, (r.points[k] - r0.points[k]).norm());
+        for (std::size_t k = 0; k < rf.frames.size(); ++k)
+          er = std::max(er, (rf.frames[k] - r0.frames[k]).norm());
         const double ej = dimensionless_jacobian(p, r.jacobian - r0.jacobian).norm() /
                           dimensionless_jacobian(p, r0.jacobian).norm();
-        std::printf("  f %4.0f steps %5d  rot %.2e  trans/L %.2e  J %.2e\n", f, oo.steps, e.rotation_rad,
-                    e.translation_m / p.L, ej);
+        std::printf("  %s steps %4d  pos/L %.2e  frame %.2e  J %.2e\n",
+                    integ == Integrator::kLieRk4 ? "rk4" : "rk6", r.steps, ep / p.L, er, ej);
       }
+      ForwardOptions shape = ref;  // shape only: the default_steps_shape() rule
+      shape.integrator = Integrator::kLieRk6;
+      shape.steps = 0;
+      shape.frames = false;
+      shape.jacobian = false;
+      const ForwardResult rs = forward(p, a, shape);
+      double es = 0.0;
+      for (std::size_t k = 0; k < rs.points.size(); ++k)
+        es = std::max(es, (rs.points[k] - r0.points[k]).norm());
+      std::printf("  rk6 shape only steps %4d  pos/L %.2e\n", rs.steps, es / p.L);
     }
   } else if (std::strcmp(what, "fit") == 0) {
     ForwardOptions o11;

@@ -178,6 +178,24 @@ TEST(CliModel, BadLinesGetErrorsAndTheOthersAreStillAnswered) {
   EXPECT_NE(r.lines[5].at("error").get<std::string>().find("singular"), std::string::npos);
 }
 
+TEST(CliModel, IntegratorsAgreeAndAnUnknownOneIsRefused) {
+  const json base = with(kWire, {{"a", json::parse(vec_json(moderate()))}, {"points", 11}});
+  const Answer r = run_cli("model forward", {base.dump(), with(base, {{"integrator", "lie_rk4"}}).dump(),
+                                             with(base, {{"integrator", "cvode"}}).dump(),
+                                             with(base, {{"integrator", "euler"}}).dump()});
+  EXPECT_EQ(r.exit_code, 2);
+  ASSERT_EQ(r.lines.size(), 4U);
+  for (std::size_t i = 1; i < 3; ++i) {
+    ASSERT_FALSE(r.lines[i].contains("error")) << r.lines[i].dump();
+    for (std::size_t k = 0; k < 11; ++k)
+      for (int j = 0; j < 3; ++j)
+        EXPECT_NEAR(r.lines[i].at("points")[k][j].get<double>(), r.lines[0].at("points")[k][j].get<double>(),
+                    1e-6 * 0.82);
+  }
+  ASSERT_TRUE(r.lines[3].contains("error"));
+  EXPECT_NE(r.lines[3].at("error").get<std::string>().find("integrator"), std::string::npos);
+}
+
 TEST(CliSim, GravityFreeEquilibriumIsTheRodModel) {
   const Vec6 a = moderate();
   const Answer fwd =

@@ -265,6 +265,77 @@ TEST(RodForward, LieRk4IsFourthOrderAndAgreesWithCvode) {
   }
 }
 
+TEST(RodForward, LieRk6IsSixthOrder) {
+  const WireParams p = nitinol();
+  for (const Vec6& a : hard_wrenches()) {
+    ForwardOptions o;
+    o.points = 2;
+    o.stability = false;
+    o.self_intersection = false;
+    o.integrator = Integrator::kCvode;
+    o.rtol = 1e-12;
+    o.atol = 1e-14;
+    const ForwardResult ref = forward(p, a, o);
+    ASSERT_TRUE(ref.ok) << ref.error;
+    o.integrator = Integrator::kLieRk6;
+    double prev = 0.0;
+    for (int n : {40, 80}) {
+      o.steps = n;
+      const double e = geometry::pose_error(ref.tip, forward(p, a, o).tip).translation_m;
+      if (prev > 0.0) {
+        EXPECT_GT(prev / e, 40.0) << "n=" << n;  // 2⁶ = 64 for a 6th-order method, 16 for 4th
+      }
+      prev = e;
+    }
+  }
+}
+
+// The default path (integrator and step rule) against CVODE at rtol 1e-10 on strongly bent and
+// twisted wrenches, at every output point, within the tolerance documented in forward.hpp.
+TEST(RodForward, DefaultFixedStepPathMatchesCvodeOnHardWrenches) {
+  const WireParams p = nitinol();
+  std::vector<Vec6> ws = hard_wrenches();
+  ws.push_back(wrench(2.0, 0.3, -0.4, -1.0, 2.0, 0.5));  // strongly twisted
+  ws.push_back(wrench(0.03, 0.1, 0.05, -0.6, 0.4, -0.2));
+  for (const Vec6& a : ws) {
+    ForwardOptions o;
+    o.points = 100;
+    o.self_intersection = false;
+    const ForwardResult r = forward(p, a, o);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.steps, default_steps(p, a));
+    ForwardOptions c = o;
+    c.integrator = Integrator::kCvode;
+    c.rtol = 1e-10;
+    c.atol = 1e-12;
+    c.frames = true;
+    c.stability = false;
+    c.steps = 99 * 8;
+    const ForwardResult ref = forward(p, a, c);
+    ASSERT_TRUE(ref.ok) << ref.error;
+    ASSERT_EQ(r.points.size(), ref.points.size());
+    double err_p = 0.0;
+    for (std::size_t k = 0; k < r.points.size(); ++k)
+      err_p = std::max(err_p, (r.points[k] - ref.points[k]).norm());
+    EXPECT_LT(err_p, 5e-7 * p.L) << a.transpose();
+    EXPECT_LT(geometry::pose_error(ref.tip, r.tip).rotation_rad, 2e-6) << a.transpose();
+    EXPECT_LT(dimensionless_jacobian(p, r.jacobian - ref.jacobian).norm(),
+              1e-6 * dimensionless_jacobian(p, ref.jacobian).norm())
+        << a.transpose();
+    // Frames on the aligned grid of the default path as well.
+    ForwardOptions f = o;
+    f.frames = true;
+    f.stability = false;
+    const ForwardResult rf = forward(p, a, f);
+    ASSERT_TRUE(rf.ok);
+    double err_r = 0.0;
+    for (std::size_t k = 0; k < rf.frames.size(); ++k) {
+      err_r = std::max(err_r, (rf.frames[k] - ref.frames[k]).norm());
+    }
+    EXPECT_LT(err_r, 2e-6) << a.transpose();
+  }
+}
+
 // ------------------------------------------------------------------ singular set, bad input
 TEST(RodForward, SingularSet) {
   const WireParams p = nitinol();

@@ -10,9 +10,15 @@
 
 namespace ftwire::rod {
 
+/// Integrators of the rod ODEs (integrator.hpp, cvode_integrator.hpp). Error of the fixed-step
+/// default against CVODE (rtol 1e-10) on strongly bent and twisted wrenches (λ up to 31), the same as
+/// the kLieRk4 rule's:
+/// ≤ 5e-7·L in position along the rod, ≤ 2e-6 rad in the frames, ≤ 1e-6 relative in J(L)
+/// (checked by the forward test; README error table).
 enum class Integrator {
-  kLieRk4,  ///< fixed-step RK4 on the Lie group (frames stay orthonormal); fast default
+  kLieRk4,  ///< fixed-step Lie-group RK4 (4th order, frames orthonormal), default_steps_rk4()
   kCvode,   ///< SUNDIALS CVODE (adaptive BDF/Adams), the reference
+  kLieRk6,  ///< fixed-step 6th order: Butcher RK6 for (μ, M, J), Magnus-6 for q; default
 };
 
 struct ForwardOptions {
@@ -22,9 +28,10 @@ struct ForwardOptions {
   bool frames = false;            ///< return the rotation q(t_k) at each point
   bool self_intersection = true;  ///< check non-adjacent parts closer than 2·radius
   bool point_jacobians = false;   ///< return ∂p(t_k)/∂a at each output point (implies jacobian)
-  Integrator integrator = Integrator::kLieRk4;
-  int steps = 0;        ///< fixed-step count for kLieRk4 (and the CVODE output grid);
-                        ///< 0 = default_steps() (stability.hpp). With frames, point_jacobians or
+  Integrator integrator = Integrator::kLieRk6;
+  int steps = 0;        ///< fixed-step count for kLieRk6 / kLieRk4 (and the CVODE output grid);
+                        ///< 0 = default_steps() for kLieRk6, default_steps_rk4() for kLieRk4 and
+                        ///< kCvode (stability.hpp). With frames, point_jacobians or
                         ///< kCvode the grid is rounded up to a multiple of points − 1 (steps end on
                         ///< the output points); otherwise exactly this many steps are taken and the
                         ///< points are interpolated (quintic Hermite on p, p', p'' at the nodes)

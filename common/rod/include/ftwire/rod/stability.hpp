@@ -36,8 +36,19 @@ double load_scale(const WireParams& p, const Vec6& a);
 /// First-steps rule: samples with t̃ < stability_skip(λ) are not used by the sign test.
 double stability_skip(double lambda);
 
-/// Default step count of the fixed-step integrator for a wrench a: enough for ~1e-7·L
-/// accuracy on strongly bent and twisted shapes (see README error table).
+/// Default step count of the default (sixth-order, kLieRk6) fixed-step integrator for a wrench
+/// a: max(32, ⌈6 λ'⌉), λ' = λ + |û|·L. Error ∝ (λ' h̃)⁶; on strongly bent and twisted shapes
+/// ≤ 5e-7·L in position and ≤ 2e-6 rad in rotation, equal to or below the kLieRk4 rule's
+/// error (README error table).
 int default_steps(const WireParams& p, const Vec6& a);
+
+/// Default kLieRk6 step count when only the shape is asked for (no jacobian, no stability, no
+/// frames): max(24, ⌈4.5 λ'⌉); ≤ 5e-6·L in position on the same shapes (4 µm on a 0.82 m wire,
+/// far below marker noise and the wire's radius).
+int default_steps_shape(const WireParams& p, const Vec6& a);
+
+/// Step count of the fourth-order kLieRk4 path (and the output / sign-test grid of the CVODE
+/// reference): max(64, ⌈24 λ'⌉), ~1e-7·L on the same shapes.
+int default_steps_rk4(const WireParams& p, const Vec6& a);
 
 }  // namespace ftwire::rod
