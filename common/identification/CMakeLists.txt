@@ -15,13 +15,14 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../rod/CMakeLists.txt)
       src/estimator.cpp
       src/excitation.cpp
       src/levenberg_marquardt.cpp
+      src/model.cpp
       src/persistence.cpp
       src/pso.cpp
       src/rng.cpp
       src/sample.cpp
       src/status.cpp
       src/uncertainty.cpp
-    DEPS ftwire::rod ftwire::geometry Eigen3::Eigen
+    DEPS ftwire::rod ftwire::sim ftwire::geometry Eigen3::Eigen
     PRIVATE_DEPS nlohmann_json::nlohmann_json)
 else()
   message(STATUS "ftwire: identification skipped (ftwire::rod not available yet)")

@@ -87,7 +87,8 @@ void IdentifyService::configure(const config::Config& s) {
 
   // Estimator: a JSON EstimatorConfig file (all fields optional), then YAML overrides.
   const auto e = s.section("estimator");
-  e.allow_only({"file", "seed", "round", "cost", "max_samples", "particles", "bounds"});
+  e.allow_only({"file", "seed", "round", "cost", "max_samples", "particles", "bounds", "gravity", "noise",
+                "wrench_offset"});
   estimator_config_ = id::EstimatorConfig{};
   if (e.has("file")) {
     const auto file = e.get<std::string>("file", "");
@@ -127,6 +128,34 @@ void IdentifyService::configure(const config::Config& s) {
     if (std::floor(n) != n) throw e.error("particles", "must be an integer");
     estimator_config_.pso.particles = static_cast<int>(n);
   }
+  if (e.has("wrench_offset")) {
+    const auto o = e.get<std::string>("wrench_offset", "none");
+    if (o == "none") {
+      estimator_config_.cost.wrench_offset = id::WrenchOffset::kNone;
+    } else if (o == "constant") {
+      estimator_config_.cost.wrench_offset = id::WrenchOffset::kConstant;
+    } else if (o == "linear") {
+      estimator_config_.cost.wrench_offset = id::WrenchOffset::kLinear;
+    } else {
+      throw e.error("wrench_offset", "must be 'none', 'constant' or 'linear' (got '" + o + "')");
+    }
+  }
+  // Gravity-aware model: the weight per length is known (material), the direction comes from
+  // the base gripper's orientation in every ArmState (base_world) and gravity in the world.
+  const auto g = e.section("gravity");
+  g.allow_only({"enabled", "line_density_kg_m", "world"});
+  auto& gm = estimator_config_.cost.gravity;
+  gm.enabled = g.get<bool>("enabled", gm.enabled);
+  gm.line_density_kg_m = g.number("line_density_kg_m", gm.line_density_kg_m, 0.0, 1e3);
+  gravity_world_ = vec3(g.numbers("world", 3, {gravity_world_(0), gravity_world_(1), gravity_world_(2)}));
+  const auto nz = e.section("noise");
+  nz.allow_only({"enabled", "torque_Nm", "force_N", "rotation_rad", "translation_m"});
+  auto& nw = estimator_config_.cost.noise;
+  nw.enabled = nz.get<bool>("enabled", nw.enabled);
+  nw.torque_Nm = nz.number("torque_Nm", nw.torque_Nm, 1e-12, 1e3);
+  nw.force_N = nz.number("force_N", nw.force_N, 1e-12, 1e3);
+  nw.rotation_rad = nz.number("rotation_rad", nw.rotation_rad, 1e-12, 10.0);
+  nw.translation_m = nz.number("translation_m", nw.translation_m, 1e-12, 10.0);
   const auto b = e.section("bounds");
   b.allow_only({"c_min", "c_max", "L_min", "L_max"});
   auto& bounds = estimator_config_.bounds;
@@ -223,6 +252,7 @@ void IdentifyService::on_arm(const wire_msgs::msg::ArmState& m) {
     arm_b_ = b;
   }
   if (sampling_.mode == SamplingConfig::Mode::kRate) arm_b_ = b;
+  arm_base_R_ = dds::from_msg(m.base_world()).linear();
   arm_known_ = true;
   arm_moving_ = m.moving();
   arm_receive_ns_ = now;
@@ -269,6 +299,9 @@ void IdentifyService::on_state(const wire_msgs::msg::WireState& m) {
     s.t = static_cast<double>(dds::from_msg_time(m.header().stamp())) * 1e-9;
     s.a = mean;
     s.b = arm_b_;
+    // Gravity in the base wire frame: R_world_baseᵀ·g_world (only the loaded model uses it).
+    if (estimator_config_.cost.gravity.enabled)
+      s.gravity_base = geometry::Vec3(arm_base_R_.transpose() * gravity_world_);
     sample = s;
     if (sampling_.mode == SamplingConfig::Mode::kRest) {
       rest_sampled_ = true;
@@ -411,7 +444,9 @@ void IdentifyService::publish(const id::Estimate& e) {
   m.samples(static_cast<std::uint32_t>(e.samples));
   m.converged(e.converged);
   std::ostringstream method;
-  method << "pso+lm/" << cost_name(estimator_config_.cost.kind) << " cost=" << e.cost << " rms=" << e.rms
+  method << "pso+lm/" << cost_name(estimator_config_.cost.kind)
+         << (estimator_config_.cost.gravity.enabled ? "+gravity" : "")
+         << (estimator_config_.cost.noise.enabled ? "+noise" : "") << " cost=" << e.cost << " rms=" << e.rms
          << " samples=" << e.samples << " update=" << e.update;
   m.method(method.str());
   if (params_pub_->publish(m)) {

@@ -99,6 +99,9 @@ class IdentifyService final : public service::Service {
   std::filesystem::path state_file_;  ///< empty: no persistence
   int max_updates_per_sample_ = 3;
   std::string frame_id_ = "base_wire";
+  /// Gravity in the world frame, m/s² (estimator.gravity.world), rotated into the base wire
+  /// frame with each ArmState's base_world for the gravity-aware model.
+  geometry::Vec3 gravity_world_{0.0, 0.0, -identification::kStandardGravity};
 
   // Runtime.
   service::Context* ctx_ = nullptr;
@@ -114,9 +117,10 @@ class IdentifyService final : public service::Service {
   bool arm_known_ = false;
   bool arm_moving_ = true;
   geometry::Pose arm_b_ = geometry::Pose::Identity();
-  std::int64_t arm_receive_ns_ = 0;  ///< steady clock
-  std::int64_t rest_since_ns_ = 0;   ///< steady clock; 0 = not at rest
-  bool rest_sampled_ = false;        ///< a sample was already taken in this rest period
+  geometry::Mat3 arm_base_R_ = geometry::Mat3::Identity();  ///< base wire frame in the world (ArmState)
+  std::int64_t arm_receive_ns_ = 0;                         ///< steady clock
+  std::int64_t rest_since_ns_ = 0;                          ///< steady clock; 0 = not at rest
+  bool rest_sampled_ = false;  ///< a sample was already taken in this rest period
   std::vector<std::pair<std::int64_t, geometry::Vec6>> window_;  ///< (steady ns, a), valid only
   std::int64_t last_rate_sample_ns_ = 0;
 

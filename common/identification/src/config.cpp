@@ -10,6 +10,10 @@ std::optional<std::string> EstimatorConfig::validate() const {
     return "cost.length_scale_m must be ≥ 0 (0 = from the L bounds), m";
   }
   if (cost.integrator_steps < 0) return "cost.integrator_steps must be ≥ 0";
+  if (auto e = cost.gravity.validate()) return e;
+  if (cost.noise.enabled && (!(cost.noise.torque_Nm > 0.0) || !(cost.noise.force_N > 0.0) ||
+                             !(cost.noise.rotation_rad > 0.0) || !(cost.noise.translation_m > 0.0)))
+    return "cost.noise: every σ must be > 0";
   if (pso.particles < 2) return "pso.particles must be ≥ 2";
   if (pso.iterations_per_update < 0) return "pso.iterations_per_update must be ≥ 0";
   if (!(pso.max_velocity > 0.0) || pso.max_velocity > 1.0) return "pso.max_velocity must be in (0, 1]";

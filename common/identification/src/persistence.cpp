@@ -61,6 +61,9 @@ void optd(const json& j, const char* key, double& out) {
 }
 
 const char* to_string(CostKind k) { return k == CostKind::kDifferential ? "differential" : "absolute"; }
+const char* to_string(WrenchOffset o) {
+  return o == WrenchOffset::kConstant ? "constant" : o == WrenchOffset::kLinear ? "linear" : "none";
+}
 const char* to_string(JacobianPoint p) { return p == JacobianPoint::kMidpoint ? "midpoint" : "start"; }
 
 json config_json(const EstimatorConfig& c) {
@@ -75,7 +78,19 @@ json config_json(const EstimatorConfig& c) {
        {{"kind", to_string(c.cost.kind)},
         {"jacobian_point", to_string(c.cost.jacobian_point)},
         {"length_scale_m", c.cost.length_scale_m},
-        {"integrator_steps", c.cost.integrator_steps}}},
+        {"integrator_steps", c.cost.integrator_steps},
+        {"wrench_offset", to_string(c.cost.wrench_offset)},
+        {"noise",
+         {{"enabled", c.cost.noise.enabled},
+          {"torque_Nm", c.cost.noise.torque_Nm},
+          {"force_N", c.cost.noise.force_N},
+          {"rotation_rad", c.cost.noise.rotation_rad},
+          {"translation_m", c.cost.noise.translation_m}}},
+        {"gravity",
+         {{"enabled", c.cost.gravity.enabled},
+          {"line_density_kg_m", c.cost.gravity.line_density_kg_m},
+          {"gravity_base", vec(c.cost.gravity.gravity_base)},
+          {"steps", c.cost.gravity.steps}}}}},
       {"pso",
        {{"particles", c.pso.particles},
         {"iterations_per_update", c.pso.iterations_per_update},
@@ -145,6 +160,37 @@ EstimatorConfig config_from(const json& j) {
     }
     optd(k, "length_scale_m", c.cost.length_scale_m);
     opt(k, "integrator_steps", c.cost.integrator_steps);
+    if (k.contains("wrench_offset")) {
+      const std::string s = k.at("wrench_offset").get<std::string>();
+      if (s == "none") {
+        c.cost.wrench_offset = WrenchOffset::kNone;
+      } else if (s == "constant") {
+        c.cost.wrench_offset = WrenchOffset::kConstant;
+      } else if (s == "linear") {
+        c.cost.wrench_offset = WrenchOffset::kLinear;
+      } else {
+        throw std::runtime_error("cost.wrench_offset: expected 'none', 'constant' or 'linear', got '" + s +
+                                 "'");
+      }
+    }
+    if (k.contains("noise")) {
+      const json& g = k.at("noise");
+      if (!g.is_object()) throw std::runtime_error("cost.noise: expected an object");
+      opt(g, "enabled", c.cost.noise.enabled);
+      optd(g, "torque_Nm", c.cost.noise.torque_Nm);
+      optd(g, "force_N", c.cost.noise.force_N);
+      optd(g, "rotation_rad", c.cost.noise.rotation_rad);
+      optd(g, "translation_m", c.cost.noise.translation_m);
+    }
+    if (k.contains("gravity")) {
+      const json& g = k.at("gravity");
+      if (!g.is_object()) throw std::runtime_error("cost.gravity: expected an object");
+      opt(g, "enabled", c.cost.gravity.enabled);
+      optd(g, "line_density_kg_m", c.cost.gravity.line_density_kg_m);
+      if (g.contains("gravity_base"))
+        c.cost.gravity.gravity_base = fixed<3>(g.at("gravity_base"), "cost.gravity.gravity_base");
+      opt(g, "steps", c.cost.gravity.steps);
+    }
   }
   if (j.contains("pso")) {
     const json& p = j.at("pso");
@@ -194,7 +240,9 @@ json sample_json(const Sample& s) {
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < 3; ++k) rot.push_back(R(i, k));
   }
-  return {{"t", s.t}, {"a", vec(s.a)}, {"p", vec(Vec3(s.b.translation()))}, {"R", rot}};
+  json j = {{"t", s.t}, {"a", vec(s.a)}, {"p", vec(Vec3(s.b.translation()))}, {"R", rot}};
+  if (s.gravity_base) j["g"] = vec(*s.gravity_base);
+  return j;
 }
 
 Sample sample_from(const json& j) {
@@ -210,6 +258,7 @@ Sample sample_from(const json& j) {
   s.b = Pose::Identity();
   s.b.linear() = R;
   s.b.translation() = p;
+  if (j.contains("g")) s.gravity_base = fixed<3>(j.at("g"), "sample.g");
   return s;
 }
 

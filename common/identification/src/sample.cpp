@@ -12,6 +12,7 @@ std::optional<std::string> validate(const Sample& s) {
   if ((R.transpose() * R - Mat3::Identity()).cwiseAbs().maxCoeff() > 1e-6 || R.determinant() < 0.0) {
     return "pose rotation is not a rotation matrix";
   }
+  if (s.gravity_base && !s.gravity_base->allFinite()) return "non-finite gravity";
   return std::nullopt;
 }
 

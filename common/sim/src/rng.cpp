@@ -17,12 +17,12 @@ std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); 
 
 }  // namespace
 
-Rng::Rng(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t x = seed ^ (0xd1b54a32d192ed03ULL * (stream + 1));
+Xoshiro256::Xoshiro256(std::uint64_t seed) {
+  std::uint64_t x = seed;
   for (auto& v : s_) v = splitmix64(x);
 }
 
-std::uint64_t Rng::next() {
+std::uint64_t Xoshiro256::next() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
   const std::uint64_t t = s_[1] << 17;
   s_[2] ^= s_[0];
@@ -34,7 +34,7 @@ std::uint64_t Rng::next() {
   return result;
 }
 
-double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+Rng::Rng(std::uint64_t seed, std::uint64_t stream) : g_(seed ^ (0xd1b54a32d192ed03ULL * (stream + 1))) {}
 
 double Rng::normal() {
   if (has_spare_) {

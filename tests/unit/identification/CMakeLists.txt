@@ -15,4 +15,8 @@ if(TARGET ftwire_identification)
     SOURCES test_excitation.cpp
     DEPS ftwire::identification
     LABELS unit identification TIMEOUT 60)
+  ftwire_add_gtest(test_identification_gravity
+    SOURCES test_gravity.cpp
+    DEPS ftwire::identification ftwire::sim
+    LABELS unit identification TIMEOUT 60)
 endif()

@@ -15,6 +15,7 @@
 #include <span>
 #include <string>
 
+#include "ftwire/identification/gravity.hpp"
 #include "ftwire/identification/sample.hpp"
 #include "ftwire/rod/forward.hpp"
 
@@ -38,6 +39,34 @@ enum class JacobianPoint {
   kStart,
 };
 
+/// Absolute cost only: a slowly varying offset of the measured wire state (sensor drift, a
+/// residual tare error) solved for and removed at every evaluation (variable projection).
+///
+/// With ã_i = a_i + o(t_i) and Γ(ã − o) ≈ Γ(ã)·exp(−J o), the residual of sample i becomes
+/// r_i + J_i·o to first order; the o that minimises Σ‖r_i + J_i o‖² is linear least squares, so
+/// the cost is ‖(I − P_A) r‖² with P_A the projector on the columns of A = [J_i] (constant) or
+/// [J_i, J_i·(t_i − t̄)/T] (linear in time; t̄ the mean and T the span of the sample times).
+/// This gives the absolute cost the differential cost's insensitivity to offsets without its
+/// differencing of noise; it needs J at every sample (the cost of the differential cost).
+enum class WrenchOffset {
+  kNone,      ///< no offset (default)
+  kConstant,  ///< one constant 6-vector o (N·m, N)
+  kLinear,    ///< o(t) = o0 + o1·(t − t̄)/T, drift linear in time
+};
+
+/// Absolute cost only: errors-in-variables weighting. The wire state is measured with noise
+/// (σ_τ, σ_f) and the pose with (σ_ω, σ_p); to first order the pose residual of sample i then has
+/// covariance C_i = J_i Σ_a J_iᵀ + Σ_b (weighted units of cost.hpp), and the residual is
+/// whitened, r_i ← L_i⁻¹ r_i with L_i L_iᵀ = C_i (generalised least squares: a sample in a soft
+/// configuration, where wrench noise moves the predicted pose far, weighs less).
+struct NoiseWeighting {
+  bool enabled = false;
+  double torque_Nm = 1e-3;      ///< σ of each torque component of ã, N·m
+  double force_N = 0.02;        ///< σ of each force component of ã, N
+  double rotation_rad = 1e-3;   ///< σ of each rotation component of b̃, rad
+  double translation_m = 5e-4;  ///< σ of each translation component of b̃, m
+};
+
 struct CostOptions {
   CostKind kind = CostKind::kAbsolute;
   JacobianPoint jacobian_point = JacobianPoint::kMidpoint;
@@ -47,6 +76,12 @@ struct CostOptions {
   /// Fixed-step count of the Lie RK4 integrator per model evaluation (0 = rod default). The
   /// integrator is fixed-step so the cost is a smooth function of η (finite differences work).
   int integrator_steps = 0;
+  /// The wire's own weight in the model (gravity.hpp); off by default (gravity-free model).
+  GravityModel gravity{};
+  /// Offset of ã removed by projection (absolute cost only; see WrenchOffset).
+  WrenchOffset wrench_offset = WrenchOffset::kNone;
+  /// Errors-in-variables weighting (absolute cost only; see NoiseWeighting).
+  NoiseWeighting noise{};
 };
 
 /// Number of residual entries for n samples (6·(n−1) differential, 6·n absolute; 0 if n = 0).

@@ -23,11 +23,15 @@ struct Sample {
   /// b̃ ∈ SE(3): pose of the second gripper's wire frame in the base gripper's wire frame
   /// (translation in m).
   Pose b = Pose::Identity();
+  /// Gravity in the base wire frame at this sample, m/s² (R_world_baseᵀ·g_world, from the base
+  /// gripper's orientation). Used only by the gravity-aware model (gravity.hpp); when absent
+  /// that model uses GravityModel::gravity_base.
+  std::optional<Vec3> gravity_base;
 };
 
 /// Returns why `s` cannot be used (non-finite time, wrench or pose, or a rotation part that is
-/// not orthonormal to 1e-6), nothing if it is valid. Samples are checked before they are stored,
-/// so a NaN never reaches the optimiser.
+/// not orthonormal to 1e-6, non-finite gravity), nothing if it is valid. Samples are checked before they are
+/// stored, so a NaN never reaches the optimiser.
 [[nodiscard]] std::optional<std::string> validate(const Sample& s);
 
 }  // namespace ftwire::identification

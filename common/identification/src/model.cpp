@@ -1,0 +1,51 @@
+#include "ftwire/identification/model.hpp"
+
+#include <cmath>
+
+#include "ftwire/sim/loaded_rod.hpp"
+
+namespace ftwire::identification {
+
+std::optional<std::string> GravityModel::validate() const {
+  if (!enabled) return std::nullopt;
+  if (!(line_density_kg_m > 0.0) || !std::isfinite(line_density_kg_m))
+    return "cost.gravity.line_density_kg_m must be > 0 (kg/m) when gravity is enabled";
+  if (!gravity_base.allFinite()) return "cost.gravity.gravity_base must be finite (m/s²)";
+  if (steps < 8 || steps > 100000) return "cost.gravity.steps must be in [8, 100000]";
+  return std::nullopt;
+}
+
+bool evaluate_model(const rod::WireParams& p, const CostOptions& opt, const Vec6& a, bool jacobian,
+                    const std::optional<Vec3>& gravity_base, ModelPoint& out) {
+  if (!opt.gravity.enabled) {
+    const rod::ForwardResult f = rod::forward(p, a, model_options(opt, jacobian));
+    if (!f.ok || !f.tip.matrix().allFinite()) return false;
+    out.tip = f.tip;
+    if (jacobian) {
+      if (!f.jacobian.allFinite()) return false;
+      out.jacobian = f.jacobian;
+    }
+    return true;
+  }
+  sim::Wire w;
+  w.c = p.c;
+  w.L = p.L;
+  w.rho_a = opt.gravity.line_density_kg_m;
+  w.u_rest = p.u_rest;
+  sim::RodOptions ro;
+  ro.steps = opt.gravity.steps;
+  ro.points = 0;
+  ro.jacobian = jacobian;
+  ro.stability = false;  // a measured configuration is stable by construction
+  ro.frames = false;
+  const sim::RodResult r = sim::integrate_rod(w, gravity_base.value_or(opt.gravity.gravity_base), a, ro);
+  if (!r.ok || !r.tip.matrix().allFinite()) return false;
+  out.tip = r.tip;
+  if (jacobian) {
+    if (!r.jacobian.allFinite()) return false;
+    out.jacobian = r.jacobian;
+  }
+  return true;
+}
+
+}  // namespace ftwire::identification
