@@ -21,6 +21,7 @@ std::optional<std::string> EstimatorConfig::validate() const {
   if (pso.initial_iterations < 0) return "pso.initial_iterations must be ≥ 0";
   if (lm.max_iterations < 0) return "lm.max_iterations must be ≥ 0";
   if (lm.starts < 1) return "lm.starts must be ≥ 1";
+  if (!(lm.escalation_chi2 >= 0.0)) return "lm.escalation_chi2 must be ≥ 0 (0 disables)";
   if (!(lm.fd_step > 0.0)) return "lm.fd_step must be > 0";
   if (data.min_samples < 2) return "data.min_samples must be ≥ 2";
   if (data.min_distinct_poses < 1) return "data.min_distinct_poses must be ≥ 1";

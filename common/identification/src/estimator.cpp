@@ -197,18 +197,26 @@ const Estimate& Estimator::update() {
            swarm.particles()[static_cast<std::size_t>(j)].best_cost;
   });
   std::vector<Eigen::VectorXd> starts;
-  for (int i : order) {
-    const Particle& p = swarm.particles()[static_cast<std::size_t>(i)];
-    if (static_cast<int>(starts.size()) >= std::max(cfg.lm.starts, 1) || !std::isfinite(p.best_cost)) break;
-    bool distinct = true;
-    for (const auto& u0 : starts) distinct = distinct && (p.best_x - u0).lpNorm<Eigen::Infinity>() >= 0.05;
-    if (distinct) starts.push_back(p.best_x);
-  }
   LmResult lm;
-  for (const auto& u0 : starts) {
-    LmResult trial =
-        levenberg_marquardt(residual_fn, param_.from_unit(u0), param_.lower(), param_.upper(), cfg.lm);
-    if (trial.ok && (!lm.ok || trial.cost < lm.cost)) lm = std::move(trial);
+  auto refine_from = [&](int wanted) {
+    for (int i : order) {
+      const Particle& p = swarm.particles()[static_cast<std::size_t>(i)];
+      if (static_cast<int>(starts.size()) >= wanted || !std::isfinite(p.best_cost)) break;
+      bool distinct = true;
+      for (const auto& u0 : starts) distinct = distinct && (p.best_x - u0).lpNorm<Eigen::Infinity>() >= 0.05;
+      if (!distinct) continue;
+      starts.push_back(p.best_x);
+      LmResult trial = levenberg_marquardt(residual_fn, param_.from_unit(p.best_x), param_.lower(),
+                                           param_.upper(), cfg.lm);
+      if (trial.ok && (!lm.ok || trial.cost < lm.cost)) lm = std::move(trial);
+    }
+  };
+  refine_from(std::max(cfg.lm.starts, 1));
+  // Escalation: with whitened residuals the cost of a fit is ≈ its residual count; one far above
+  // it means every start sat in a wrong basin, so LM is tried from every distinct personal best.
+  if (cost.noise.enabled && cfg.lm.escalation_chi2 > 0.0 && lm.ok &&
+      lm.cost > cfg.lm.escalation_chi2 * static_cast<double>(lm.r.size())) {
+    refine_from(static_cast<int>(swarm.particles().size()));
   }
   if (!lm.ok) {
     e.status = Status::kModelFailure;

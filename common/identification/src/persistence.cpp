@@ -110,7 +110,8 @@ json config_json(const EstimatorConfig& c) {
         {"cost_tolerance", c.lm.cost_tolerance},
         {"gradient_tolerance", c.lm.gradient_tolerance},
         {"fd_step", c.lm.fd_step},
-        {"starts", c.lm.starts}}},
+        {"starts", c.lm.starts},
+        {"escalation_chi2", c.lm.escalation_chi2}}},
       {"data",
        {{"min_samples", c.data.min_samples},
         {"min_distinct_poses", c.data.min_distinct_poses},
@@ -215,6 +216,7 @@ EstimatorConfig config_from(const json& j) {
     optd(l, "gradient_tolerance", c.lm.gradient_tolerance);
     optd(l, "fd_step", c.lm.fd_step);
     opt(l, "starts", c.lm.starts);
+    optd(l, "escalation_chi2", c.lm.escalation_chi2);
   }
   if (j.contains("data")) {
     const json& d = j.at("data");

@@ -395,6 +395,11 @@ void sim_table(int seeds, bool ideal_sensor, const std::vector<int>& counts, con
           }
           err.push_back(100.0 * max_rel_error(e, r.truth));
           secs.push_back(e.seconds);
+          if (std::getenv("FTWIRE_STUDY_VERBOSE") != nullptr)
+            std::fprintf(stderr,
+                         "%s %s seed %zu n %d: c %.4f %.4f %.4f L %.4f err %.2f%% converged %d cost %.3g\n",
+                         preset.c_str(), v.model, s + 1, n, e.c[0], e.c[1], e.c[2], e.L, err.back(),
+                         e.converged ? 1 : 0, e.cost);
           if (n == 10) conv10 += e.converged ? 1 : 0;
         }
         if (err.empty()) {

@@ -29,8 +29,9 @@ struct GravityModel {
   /// Gravity in the base wire frame, m/s², for samples that do not carry their own
   /// (Sample::gravity_base). Default: base wire frame level with the world, z up.
   geometry::Vec3 gravity_base{0.0, 0.0, -kStandardGravity};
-  /// Fixed RK4 step count of the loaded model per evaluation (fixed so the cost is smooth in η).
-  int steps = 100;
+  /// Fixed RK4 step count of the loaded model per evaluation (fixed so the cost is smooth in η;
+  /// 50 halves the cost of 100 with the same estimates on the four Nitinol presets, README).
+  int steps = 50;
 
   /// Error message for the first invalid field, nothing if valid (checked only when enabled).
   [[nodiscard]] std::optional<std::string> validate() const;

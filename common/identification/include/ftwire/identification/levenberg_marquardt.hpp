@@ -21,6 +21,10 @@ struct LmOptions {
   /// swarm (≥ 0.05 apart in the unit cube) and the lowest cost wins. In 4-D a few local starts
   /// are much cheaper than more swarm iterations at escaping the local minima of the cost.
   int starts = 3;
+  /// Estimator only, whitened (noise-weighted) absolute cost: if the best fit's cost exceeds
+  /// escalation_chi2 × its residual count (a fit far worse than the noise explains), LM is also
+  /// run from every other distinct personal best. 0 disables.
+  double escalation_chi2 = 25.0;
 };
 
 /// Residual function: fills r for θ; returns false if it cannot be evaluated.
