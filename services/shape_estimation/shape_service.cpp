@@ -61,7 +61,7 @@ void ShapeService::configure(const config::Config& s) {
   frame_id_ = s.get<std::string>("frame_id", "base_wire");
   marker_rate_hz_ = s.number("marker_rate_hz", 30.0, 0.0, 1000.0);
   mailbox_ = std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(
-      static_cast<std::size_t>(s.number("max_backlog", 16, 1, 10000)));
+      static_cast<std::size_t>(s.number("max_backlog", kDefaultBacklog, 1, 10000)));
   marker_width_m_ = s.number("marker_width_m", 0.004, 1e-5, 1.0);
 
   const auto m = s.section("monitor");
@@ -81,15 +81,28 @@ void ShapeService::configure(const config::Config& s) {
   if (auto e = monitor_config_.validate()) throw m.error("", *e);
 
   const auto c = s.section("collision");
-  c.allow_only({"enabled", "window_s", "threshold", "threshold_moving", "rearm_fraction", "holdoff_s"});
+  c.allow_only({"enabled", "window_s", "threshold", "threshold_moving", "rearm_fraction", "holdoff_s",
+                "average_samples", "max_hold_s", "use_arm_stamp"});
   collision_enabled_ = c.get<bool>("enabled", true);
   collision_config_ = sensing::CollisionConfig{};
+  // Service defaults tuned with tests/bench/sensing/collision_study (30 simulated minutes each
+  // on nitinol-2mm-820 and nitinol-3mm-820, default sensor noise, no motion prediction): the
+  // library's 1 / 3 gave 3242 false alarms per hour on the 2 mm wire (its force noise, 0.05 N, is
+  // 0.6 normalised units); these give none on either wire.
+  collision_config_.threshold = 3.0;
+  collision_config_.threshold_moving = 6.0;
+  collision_config_.average_samples = 3;
   collision_config_.window_s = c.number("window_s", collision_config_.window_s, 1e-6, 60.0);
   collision_config_.threshold = c.number("threshold", collision_config_.threshold, 1e-9, 1e9);
   collision_config_.threshold_moving =
       c.number("threshold_moving", collision_config_.threshold_moving, 1e-9, 1e9);
   collision_config_.rearm_fraction = c.number("rearm_fraction", collision_config_.rearm_fraction, 1e-6, 1.0);
   collision_config_.holdoff_s = c.number("holdoff_s", collision_config_.holdoff_s, 0.0, 3600.0);
+  const double avg = c.number("average_samples", collision_config_.average_samples, 1, 1000);
+  if (std::floor(avg) != avg) throw c.error("average_samples", "must be an integer");
+  collision_config_.average_samples = static_cast<int>(avg);
+  collision_config_.max_hold_s = c.number("max_hold_s", collision_config_.max_hold_s, 0.0, 60.0);
+  collision_use_arm_stamp_ = c.get<bool>("use_arm_stamp", true);
   if (auto e = collision_config_.validate()) throw c.error("", *e);
 
   std::string error;
@@ -124,6 +137,7 @@ void ShapeService::start(service::Context& ctx) {
         a.b = dds::from_msg(m.b());
         a.moving = m.moving();
         a.receive_ns = steady_ns();
+        a.stamp_ns = dds::from_msg_time(m.header().stamp());
         std::lock_guard lock(mutex_);
         arm_ = a;
       });
@@ -166,11 +180,13 @@ void ShapeService::on_state(const wire_msgs::msg::WireState& m) {
   }
   if (collision_enabled_) {
     bool moving = false;
+    std::optional<std::int64_t> arm_stamp;
     std::uint64_t generation = 0;
     rod::WireParams params;
     {
       std::lock_guard lock(mutex_);
       moving = arm_ && arm_->moving;
+      if (arm_ && collision_use_arm_stamp_) arm_stamp = arm_->stamp_ns;
       generation = params_generation_;
       params = current_params_;
     }
@@ -188,6 +204,7 @@ void ShapeService::on_state(const wire_msgs::msg::WireState& m) {
     ps.wrench = a;
     sensing::MotionHint hint;
     hint.arm_moving = moving;
+    hint.state_stamp_ns = arm_stamp;
     if (auto ev = collision_->update(ps, hint)) {
       collisions_.fetch_add(1, std::memory_order_relaxed);
       wire_msgs::msg::Event e;

@@ -13,7 +13,7 @@
 /// raised) and COLLISION (wrench_jump = unexplained jump of a, N·m and N).
 ///
 /// Threads: the WireState callback runs the collision detector (every valid sample, cheap) and
-/// puts the state into a bounded mailbox (`max_backlog` states, default 16 = 16 ms at 1 kHz); a
+/// puts the state into a bounded mailbox (`max_backlog` states, default 128 = 128 ms at 1 kHz); a
 /// worker computes the shapes in order. A burst is absorbed without loss; if the worker falls
 /// further behind, the oldest states are skipped and counted, so the backlog (and the latency)
 /// stays bounded.
@@ -41,6 +41,12 @@
 
 namespace ftwire::services {
 
+/// Default backlog of the shape worker, states. bench_latency at 1 kHz on the shared 2-core
+/// machine saw the upstream stall for up to 56 ms and then deliver the stalled states as one
+/// burst; with 16 the burst overflowed (0.32 % lost). At ≈ 50 µs per shape a full backlog of 128
+/// drains in ≈ 6 ms, so latency stays bounded.
+inline constexpr std::size_t kDefaultBacklog = 128;
+
 class ShapeService final : public service::Service {
  public:
   ShapeService() = default;
@@ -58,6 +64,7 @@ class ShapeService final : public service::Service {
     geometry::Pose b = geometry::Pose::Identity();
     bool moving = false;
     std::int64_t receive_ns = 0;  ///< local steady time of reception, ns
+    std::int64_t stamp_ns = 0;    ///< ArmState header stamp (the samples' clock), ns
   };
 
   void run();  ///< worker thread
@@ -79,6 +86,9 @@ class ShapeService final : public service::Service {
   double arm_state_max_age_s_ = 0.5;
   bool collision_enabled_ = true;
   sensing::CollisionConfig collision_config_;  ///< scales are replaced from the current params
+  /// Pass the ArmState stamp to the detector, so a still-threshold crossing in the first
+  /// ≤ 1/truth_rate of a motion is held until an arm state covers it (collision_detector.hpp).
+  bool collision_use_arm_stamp_ = true;
 
   // Runtime.
   service::Context* ctx_ = nullptr;
@@ -94,7 +104,7 @@ class ShapeService final : public service::Service {
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>> arm_sub_;
 
   std::unique_ptr<estimation::LatestMailbox<wire_msgs::msg::WireState>> mailbox_ =
-      std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(16);
+      std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(kDefaultBacklog);
   std::atomic<bool> stop_{false};
   std::thread thread_;
 

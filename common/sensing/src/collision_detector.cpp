@@ -1,5 +1,6 @@
 #include "ftwire/sensing/collision_detector.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,8 @@ std::optional<std::string> CollisionConfig::validate() const {
     return "collision: threshold and threshold_moving must be > 0";
   if (!(rearm_fraction > 0.0 && rearm_fraction <= 1.0)) return "collision.rearm_fraction must be in (0, 1]";
   if (!std::isfinite(holdoff_s) || holdoff_s < 0.0) return "collision.holdoff_s must be >= 0";
+  if (average_samples < 1 || average_samples > 1000) return "collision.average_samples must be in [1, 1000]";
+  if (!std::isfinite(max_hold_s) || max_hold_s < 0.0) return "collision.max_hold_s must be >= 0";
   return std::nullopt;
 }
 
@@ -35,6 +38,14 @@ void CollisionDetector::reset() {
   had_event_ = false;
   last_magnitude_ = 0.0;
   last_unpredicted_motion_ns_.reset();
+  pending_.reset();
+}
+
+void CollisionDetector::fire(const CollisionEvent& e, std::optional<CollisionEvent>& out) {
+  out = e;
+  armed_ = false;
+  had_event_ = true;
+  last_event_ns_ = e.stamp_ns;
 }
 
 Vec6 CollisionDetector::normalise(const Vec6& w) const {
@@ -55,39 +66,75 @@ std::optional<CollisionEvent> CollisionDetector::update(const ProcessedSample& s
   const bool have_pred = hint.predicted_delta && hint.predicted_delta->allFinite();
   if (have_pred) cumulative_pred_ += normalise(*hint.predicted_delta);
   if (hint.arm_moving && !have_pred) last_unpredicted_motion_ns_ = s.stamp_ns;
-  if ((s.flags & config_.ignore_flags) != 0 || !s.wrench.allFinite()) return std::nullopt;
+
+  std::optional<CollisionEvent> event;
+  // A held still-threshold crossing is decided by the first arm state as new as its sample.
+  if (pending_) {
+    if (hint.state_stamp_ns && *hint.state_stamp_ns >= pending_->stamp_ns) {
+      if (!hint.arm_moving || have_pred) fire(*pending_, event);  // arm was still: a collision
+      pending_.reset();                                           // moving: motion may explain it
+    } else if (static_cast<double>(s.stamp_ns - pending_->stamp_ns) > config_.max_hold_s * 1e9) {
+      fire(*pending_, event);
+      pending_.reset();
+    }
+  }
+  if ((s.flags & config_.ignore_flags) != 0 || !s.wrench.allFinite()) return event;
 
   const auto window_ns = static_cast<std::int64_t>(config_.window_s * 1e9);
   while (!history_.empty() && s.stamp_ns - history_.front().t > window_ns) history_.pop_front();
-  const Entry cur{s.stamp_ns, normalise(s.wrench), cumulative_pred_};
-  std::optional<CollisionEvent> event;
-  if (!history_.empty()) {
-    const Entry& ref = history_.front();
-    const Vec6 measured = cur.a_hat - ref.a_hat;
-    const Vec6 unexplained = measured - (cur.pred_hat - ref.pred_hat);
-    // The jump cur − ref spans [ref.t, cur.t]: unexplained motion anywhere in it (not only in
-    // the current sample — the arm may have just stopped) gets the larger threshold.
-    const bool motion_in_window = last_unpredicted_motion_ns_ && *last_unpredicted_motion_ns_ >= ref.t;
-    const double theta = motion_in_window ? config_.threshold_moving : config_.threshold;
-    last_magnitude_ = unexplained.norm();
-    const bool holdoff_over =
-        !had_event_ || static_cast<double>(s.stamp_ns - last_event_ns_) >= config_.holdoff_s * 1e9;
-    if (!armed_ && holdoff_over && last_magnitude_ < config_.rearm_fraction * theta) armed_ = true;
-    if (armed_ && last_magnitude_ > theta) {
-      CollisionEvent e;
-      e.stamp_ns = s.stamp_ns;
-      e.reference_stamp_ns = ref.t;
-      e.wrench_jump = denormalise(unexplained);
-      e.measured_jump = denormalise(measured);
-      e.magnitude = last_magnitude_;
-      e.threshold = theta;
-      event = e;
-      armed_ = false;
-      had_event_ = true;
-      last_event_ns_ = s.stamp_ns;
-    }
+  history_.push_back(Entry{s.stamp_ns, normalise(s.wrench), cumulative_pred_});
+  if (history_.size() < 2) return event;
+
+  // Means of the oldest and the newest k samples of the window (k = 1: the two end samples).
+  const std::size_t k = std::max<std::size_t>(
+      1, std::min(static_cast<std::size_t>(config_.average_samples), history_.size() / 2));
+  Vec6 ref_a = Vec6::Zero(), ref_p = Vec6::Zero(), cur_a = Vec6::Zero(), cur_p = Vec6::Zero();
+  for (std::size_t i = 0; i < k; ++i) {
+    ref_a += history_[i].a_hat;
+    ref_p += history_[i].pred_hat;
+    cur_a += history_[history_.size() - 1 - i].a_hat;
+    cur_p += history_[history_.size() - 1 - i].pred_hat;
   }
-  history_.push_back(cur);
+  const double inv_k = 1.0 / static_cast<double>(k);
+  const Vec6 measured = (cur_a - ref_a) * inv_k;
+  const Vec6 unexplained = measured - (cur_p - ref_p) * inv_k;
+  const std::int64_t ref_t = history_.front().t;
+  // The jump spans [ref.t, cur.t]: unexplained motion anywhere in it (not only in the current
+  // sample — the arm may have just stopped) gets the larger threshold.
+  const bool motion_in_window = last_unpredicted_motion_ns_ && *last_unpredicted_motion_ns_ >= ref_t;
+  const double theta = motion_in_window ? config_.threshold_moving : config_.threshold;
+  last_magnitude_ = unexplained.norm();
+  const bool holdoff_over =
+      !had_event_ || static_cast<double>(s.stamp_ns - last_event_ns_) >= config_.holdoff_s * 1e9;
+  if (!armed_ && holdoff_over && last_magnitude_ < config_.rearm_fraction * theta) armed_ = true;
+  if (!armed_ || last_magnitude_ <= theta) return event;
+  CollisionEvent e;
+  e.stamp_ns = s.stamp_ns;
+  e.reference_stamp_ns = ref_t;
+  // Reported jump: this sample against the reference mean (for a step, the whole step even when
+  // the test statistic averages the newest k samples and crosses after the first of them).
+  const Entry& last = history_.back();
+  const Vec6 measured_now = last.a_hat - ref_a * inv_k;
+  e.wrench_jump = denormalise(measured_now - (last.pred_hat - ref_p * inv_k));
+  e.measured_jump = denormalise(measured_now);
+  e.magnitude = last_magnitude_;
+  e.threshold = theta;
+  const bool beyond_moving = last_magnitude_ > config_.threshold_moving;
+  if (pending_) {
+    // Already holding one: only a crossing that motion cannot explain replaces it.
+    if (beyond_moving) {
+      pending_.reset();
+      fire(e, event);
+    }
+    return event;
+  }
+  // Still threshold, motion flag older than the sample: hold until an arm state covers it.
+  const bool stale_flag = hint.state_stamp_ns && *hint.state_stamp_ns < s.stamp_ns;
+  if (!motion_in_window && !have_pred && !beyond_moving && stale_flag) {
+    pending_ = e;
+  } else {
+    fire(e, event);
+  }
   return event;
 }
 

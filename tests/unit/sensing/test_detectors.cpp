@@ -56,6 +56,110 @@ TEST(CollisionDetector, StepDetectedOnceWithJump) {
   EXPECT_GT(first->magnitude, first->threshold);
 }
 
+TEST(CollisionDetector, AveragedEndsDelayAStepByTheClosedFormCount) {
+  // Noise-free step of s normalised units with k samples averaged at each end: once j of the
+  // newest k are after the step the measured jump is s·j/k, so the event comes at the first j
+  // with s·j/k > θ, i.e. j = floor(θ·k/s) + 1 (here θ = 1.5, k = 5, s = 2 → j = 4).
+  CollisionConfig c = nitinol();
+  c.average_samples = 5;
+  c.threshold = 1.5;
+  c.window_s = 0.1;
+  CollisionDetector d(c);
+  const double s_units = 2.0;
+  const Vec6 step = (Vec6() << 0.0, 0.0, 0.0, 0.0, s_units * c.force_scale_n, 0.0).finished();
+  std::optional<CollisionEvent> first;
+  int first_k = -1;
+  for (int k = 0; k < 200 && !first; ++k) {
+    first = d.update(ps(k * 10 * kMs, k >= 100 ? step : Vec6::Zero()));
+    if (first) first_k = k;
+  }
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first_k, 100 + 4 - 1);
+  EXPECT_NEAR(first->magnitude, s_units * 4.0 / 5.0, 1e-9);
+}
+
+TEST(CollisionDetector, AveragingReducesNoiseByRootK) {
+  // White noise σ per axis: the jump of two k-sample means has σ·sqrt(2/k) per axis.
+  auto spread = [](int k) {
+    CollisionConfig c = nitinol();
+    c.average_samples = k;
+    c.window_s = 0.2;
+    c.threshold = 1e9;
+    c.threshold_moving = 1e9;
+    CollisionDetector d(c);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, 1.0);
+    double sum2 = 0.0;
+    int count = 0;
+    for (int i = 0; i < 20000; ++i) {
+      Vec6 w;
+      for (int a = 0; a < 3; ++a) w(a) = n(rng) * c.torque_scale_nm;
+      for (int a = 3; a < 6; ++a) w(a) = n(rng) * c.force_scale_n;
+      d.update(ps(i * 10 * kMs, w));
+      if (i > 50) {
+        sum2 += d.last_magnitude() * d.last_magnitude();
+        ++count;
+      }
+    }
+    return std::sqrt(sum2 / count);  // E|e|² = 6 · 2σ²/k with σ = 1
+  };
+  EXPECT_NEAR(spread(1), std::sqrt(12.0), 0.1);
+  EXPECT_NEAR(spread(4), std::sqrt(3.0), 0.05);
+}
+
+TEST(CollisionDetector, LateMotionFlagHoldsStillThresholdCrossings) {
+  // A jump between the still and the moving threshold, seen before the arm state that covers
+  // it: held; emitted (with the crossing's stamp) if that arm state says still, dropped if it
+  // says moving. A jump above the moving threshold is emitted at once.
+  const Vec6 jump2 = (Vec6() << 0.0, 0.0, 0.0, 0.0, 2.0 * nitinol().force_scale_n, 0.0).finished();
+  const Vec6 jump5 = (Vec6() << 0.0, 0.0, 0.0, 0.0, 5.0 * nitinol().force_scale_n, 0.0).finished();
+  auto run = [&](const Vec6& jump, bool arm_state_says_moving, std::vector<int>* at,
+                 std::vector<std::int64_t>* stamps) {
+    CollisionDetector d(nitinol());  // θ = 1, θ_moving = 3
+    std::int64_t state_stamp = 0;
+    for (int k = 0; k < 100; ++k) {
+      const std::int64_t t = k * 10 * kMs;
+      MotionHint h;
+      h.arm_moving = k >= 52 && arm_state_says_moving;  // flag for the arm state at k = 52
+      if (k % 2 == 0) state_stamp = t - 10 * kMs;       // 50 Hz, published after the samples
+      h.state_stamp_ns = state_stamp;
+      if (auto e = d.update(ps(t, k >= 50 ? jump : Vec6::Zero()), h)) {
+        at->push_back(k);
+        stamps->push_back(e->stamp_ns);
+      }
+    }
+  };
+  std::vector<int> at;
+  std::vector<std::int64_t> stamps;
+  run(jump2, false, &at, &stamps);
+  ASSERT_EQ(at.size(), 1U);
+  EXPECT_GT(at[0], 50);                 // emitted late...
+  EXPECT_LE(at[0], 52);                 // ...by at most the arm-state period
+  EXPECT_EQ(stamps[0], 50 * 10 * kMs);  // ...stamped with the crossing sample
+  at.clear();
+  stamps.clear();
+  run(jump2, true, &at, &stamps);
+  EXPECT_TRUE(at.empty());  // the motion may explain a jump below θ_moving
+  at.clear();
+  stamps.clear();
+  run(jump5, true, &at, &stamps);
+  ASSERT_EQ(at.size(), 1U);
+  EXPECT_EQ(at[0], 50);  // beyond θ_moving: no waiting
+}
+
+TEST(CollisionDetector, HeldCrossingIsEmittedAfterMaxHold) {
+  CollisionConfig c = nitinol();
+  c.max_hold_s = 0.05;
+  CollisionDetector d(c);
+  const Vec6 jump = (Vec6() << 0.0, 0.0, 0.0, 0.0, 2.0 * c.force_scale_n, 0.0).finished();
+  MotionHint h;
+  h.state_stamp_ns = 0;  // arm states stopped arriving
+  int at = -1;
+  for (int k = 0; k < 100 && at < 0; ++k)
+    if (d.update(ps(k * 10 * kMs, k >= 50 ? jump : Vec6::Zero()), h)) at = k;
+  EXPECT_EQ(at, 56);  // first sample more than 50 ms after the crossing at k = 50
+}
+
 TEST(CollisionDetector, NoFalseAlarmOnNoiseAndSlowDrift) {
   CollisionDetector d(nitinol());
   Stream st;

@@ -5,13 +5,22 @@
 /// Rule (all in normalised units â = (τ / torque_scale, f / force_scale), by default
 /// torque_scale = c2/L, force_scale = c2/L², the A-space metric of rod/metric.hpp):
 ///   reference r = the oldest accepted sample with t − t_r ≤ window_s,
-///   jump      Δ = â(t) − â(r),
+///   jump      Δ = mean â of the newest k accepted samples − mean â of the oldest k in the
+///               window (k = average_samples, reduced to half the window's samples when fewer;
+///               k = 1: â(t) − â(r)),
 ///   explained Δ_pred = Σ predicted δâ over (t_r, t]  (MotionHint::predicted_delta, J⁻¹ δb),
 ///   unexplained e = Δ − Δ_pred;
 ///   threshold θ = threshold                 if a prediction was given or the arm is still,
 ///               = threshold_moving          if the arm moves and no prediction was given;
 ///   event when |e| > θ while armed. After an event the detector disarms and re-arms once
 ///   |e| < rearm_fraction·θ and at least holdoff_s has passed (one collision → one event).
+/// Late motion information: the arm's `moving` flag reaches the detector with a delay (ftwire-shape
+/// gets it from ArmState at truth_rate_hz, e.g. every 20 ms), so the first samples of a motion
+/// would be judged with the still threshold. When the hint carries the stamp of the arm state it
+/// comes from (MotionHint::state_stamp_ns), a crossing of the still threshold that does not
+/// also cross threshold_moving is held until an arm state at least as new as the sample
+/// arrives: still → the event is emitted (stamped with the crossing sample), moving → dropped
+/// (the motion may explain it). A crossing of threshold_moving is emitted at once.
 /// Samples with a flag of ignore_flags are skipped (default: non-finite, spike, stale, no
 /// orientation), so an isolated spike never raises a collision; a genuine step passes the
 /// spike test after about spike_window/2 samples, which bounds the detection delay.
@@ -35,6 +44,8 @@ struct CollisionConfig {
   double threshold_moving = 3.0;
   double rearm_fraction = 0.5;  ///< re-arm below this fraction of θ (0, 1]
   double holdoff_s = 0.5;       ///< minimum time between two events, s
+  int average_samples = 1;      ///< k ≥ 1: samples averaged at each end of the jump (noise ÷ √k)
+  double max_hold_s = 0.1;      ///< a held still-threshold crossing is emitted after this long anyway, s
   std::uint32_t ignore_flags = kFlagNonFinite | kFlagSpike | kFlagStale | kFlagNoOrientation;
 
   /// Scales from the wire's bending stiffness c2 (N·m²) and length L (m).
@@ -48,15 +59,20 @@ struct MotionHint {
   /// Wrench change (τ, f), N·m and N, wire frame, that the arm's motion since the previous
   /// sample explains (δa = J(a)⁻¹ δb). Unset: no prediction.
   std::optional<Vec6> predicted_delta;
+  /// Stamp (ns, the samples' clock) of the arm state `arm_moving` was read from. Unset: the flag
+  /// is taken as current (no holding of still-threshold crossings).
+  std::optional<std::int64_t> state_stamp_ns;
 };
 
 struct CollisionEvent {
   std::int64_t stamp_ns = 0;            ///< sample that crossed the threshold, ns
   std::int64_t reference_stamp_ns = 0;  ///< reference sample of the jump, ns
-  Vec6 wrench_jump = Vec6::Zero();      ///< unexplained jump e in N·m, N (wire frame)
-  Vec6 measured_jump = Vec6::Zero();    ///< measured jump Δ in N·m, N (wire frame)
-  double magnitude = 0.0;               ///< |e| normalised
-  double threshold = 0.0;               ///< θ that was used, normalised
+  /// Unexplained jump of the crossing sample against the reference (mean of the oldest k), N·m, N
+  /// (wire frame); with k = 1 it is e.
+  Vec6 wrench_jump = Vec6::Zero();
+  Vec6 measured_jump = Vec6::Zero();  ///< measured jump of that sample against the reference, N·m, N
+  double magnitude = 0.0;             ///< |e| normalised (the test statistic, k-sample means)
+  double threshold = 0.0;             ///< θ that was used, normalised
 };
 
 class CollisionDetector {
@@ -88,6 +104,9 @@ class CollisionDetector {
   /// Stamp of the last sample with the arm moving and no prediction: until the window has passed
   /// it, the jump spans motion and is judged with threshold_moving.
   std::optional<std::int64_t> last_unpredicted_motion_ns_;
+  /// A still-threshold crossing waiting for an arm state at least as new as its sample.
+  std::optional<CollisionEvent> pending_;
+  void fire(const CollisionEvent& e, std::optional<CollisionEvent>& out);
 };
 
 }  // namespace ftwire::sensing
