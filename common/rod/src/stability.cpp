@@ -34,9 +34,9 @@ int default_steps(const WireParams& p, const Vec6& a) {
 
 int default_steps_shape(const WireParams& p, const Vec6& a) {
   // Shape only (no J, no stability): positions need less than J(L) and the det J sign test, so
-  // 4.5 steps per unit of λ (24 at least); error ∝ (λ' h̃)⁶ is ≈ 10× the J rule's, ≤ 5e-6·L.
+  // 4 steps per unit of λ (24 at least); error ∝ (λ' h̃)⁶ is ≈ 10–20× the J rule's, ≤ 5e-6·L.
   const double lambda = load_scale(p, a) + (p.u_rest * p.L).norm();
-  const double n = std::ceil(4.5 * lambda);
+  const double n = std::ceil(4.0 * lambda);
   return static_cast<int>(std::clamp(n, 24.0, 5000.0));
 }
 

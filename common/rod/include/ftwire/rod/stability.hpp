@@ -43,7 +43,7 @@ double stability_skip(double lambda);
 int default_steps(const WireParams& p, const Vec6& a);
 
 /// Default kLieRk6 step count when only the shape is asked for (no jacobian, no stability, no
-/// frames): max(24, ⌈4.5 λ'⌉); ≤ 5e-6·L in position on the same shapes (4 µm on a 0.82 m wire,
+/// frames): max(24, ⌈4 λ'⌉); ≤ 5e-6·L in position on the same shapes (4 µm on a 0.82 m wire,
 /// far below marker noise and the wire's radius).
 int default_steps_shape(const WireParams& p, const Vec6& a);
 
