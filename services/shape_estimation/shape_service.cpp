@@ -6,6 +6,7 @@
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/service/logging.hpp"
 
@@ -29,15 +30,29 @@ std::string ShapeService::describe() const {
   return "consumes " + std::string(kWireState) + ", " + std::string(kParams) + " (latched), " +
          std::string(kArmState) + "; produces " + std::string(kShape) + ", " + std::string(kShapeMarker) +
          ", " + std::string(kModelResidual) + ", " + std::string(kEvents) + " (backend " + backend_name_ +
-         ")";
+         (loaded_ != nullptr ? ", rho_a " + std::to_string(line_density_kg_m_) + " kg/m" : "") + ")";
 }
 
 void ShapeService::configure(const config::Config& s) {
-  s.allow_only({"backend", "nominal", "points", "stability", "frames", "self_intersection", "steps",
-                "frame_id", "marker_rate_hz", "marker_width_m", "monitor", "collision", "max_backlog"});
+  s.allow_only({"backend", "line_density_kg_m", "gravity_world", "base_orientation_world", "nominal",
+                "points", "stability", "frames", "self_intersection", "steps", "frame_id", "marker_rate_hz",
+                "marker_width_m", "monitor", "collision", "max_backlog"});
   backend_name_ = s.get<std::string>("backend", "analytic");
-  if (backend_name_ != "analytic")
-    throw s.error("backend", "must be 'analytic' (got '" + backend_name_ + "')");
+  if (backend_name_ != "analytic" && backend_name_ != "loaded")
+    throw s.error("backend", "must be 'analytic' or 'loaded' (got '" + backend_name_ + "')");
+  // Loaded backend: weight per length ρA·g_world, seen in the base wire frame through the base
+  // gripper's orientation (ArmState.base_world when it carries one, else the configured one).
+  line_density_kg_m_ = s.number("line_density_kg_m", 0.0, 0.0, 1e3);
+  if (backend_name_ == "loaded" && !(line_density_kg_m_ > 0.0))
+    throw s.error("line_density_kg_m", "must be > 0 (kg/m) with backend 'loaded'");
+  gravity_world_ = vec3(s.numbers("gravity_world", 3, {0.0, 0.0, -9.80665}));
+  if (!gravity_world_.allFinite() || gravity_world_.norm() > 1e3)
+    throw s.error("gravity_world", "must be finite, |g| <= 1000 m/s²");
+  const auto q = s.numbers("base_orientation_world", 4, {1.0, 0.0, 0.0, 0.0});  // w, x, y, z
+  const Eigen::Quaterniond bq(q[0], q[1], q[2], q[3]);
+  if (!std::isfinite(bq.norm()) || std::abs(bq.norm() - 1.0) > 1e-3)
+    throw s.error("base_orientation_world", "must be a unit quaternion [w, x, y, z]");
+  base_R_config_ = bq.normalized().toRotationMatrix();
 
   const auto n = s.section("nominal");
   n.allow_only({"c", "length", "radius"});
@@ -58,6 +73,8 @@ void ShapeService::configure(const config::Config& s) {
   options_.frames = s.get<bool>("frames", false);
   options_.self_intersection = s.get<bool>("self_intersection", false);
   options_.steps = static_cast<int>(s.number("steps", 0, 0, 1e6));
+  options_.line_density_kg_m = line_density_kg_m_;
+  options_.gravity_base = base_R_config_.transpose() * gravity_world_;
   frame_id_ = s.get<std::string>("frame_id", "base_wire");
   marker_rate_hz_ = s.number("marker_rate_hz", 30.0, 0.0, 1000.0);
   mailbox_ = std::make_unique<estimation::LatestMailbox<wire_msgs::msg::WireState>>(
@@ -108,6 +125,7 @@ void ShapeService::configure(const config::Config& s) {
   std::string error;
   backend_ = estimation::make_backend(backend_name_, nominal_, options_, error);
   if (!backend_) throw s.error("", error);
+  loaded_ = dynamic_cast<estimation::LoadedBackend*>(backend_.get());
   current_params_ = nominal_;
 }
 
@@ -135,6 +153,9 @@ void ShapeService::start(service::Context& ctx) {
       [this](const wire_msgs::msg::ArmState& m, const dds::SampleMeta&) {
         Arm a;
         a.b = dds::from_msg(m.b());
+        const auto& o = m.base_world().orientation();
+        const double qn = std::sqrt(o.w() * o.w() + o.x() * o.x() + o.y() * o.y() + o.z() * o.z());
+        if (std::isfinite(qn) && std::abs(qn - 1.0) < 1e-3) a.base_R = dds::from_msg(m.base_world()).linear();
         a.moving = m.moving();
         a.receive_ns = steady_ns();
         a.stamp_ns = dds::from_msg_time(m.header().stamp());
@@ -236,6 +257,14 @@ void ShapeService::run() {
         if (auto e = backend_->set_params(*pending_params_)) ctx_->health->set_error(*e);
         pending_params_.reset();
       }
+    }
+    if (loaded_ != nullptr) {
+      geometry::Mat3 R = base_R_config_;
+      {
+        std::lock_guard lock(mutex_);
+        if (arm_ && arm_->base_R) R = *arm_->base_R;
+      }
+      (void)loaded_->set_gravity_base(R.transpose() * gravity_world_);  // finite: R orthonormal
     }
     const std::int64_t t0 = steady_ns();
     const estimation::ShapeEstimate e = backend_->estimate(dds::from_array(m->a()));

@@ -4,7 +4,9 @@
 ///
 /// Consumes: WireState (topics::kWireState), WireParams (topics::kParams, latched; until the
 /// first one arrives the nominal parameters of the configuration are used), ArmState
-/// (measured b, arm moving).
+/// (measured b, arm moving; base_world: with `backend: loaded` gravity in the base wire frame is
+/// R_base_worldᵀ·gravity_world from the latest ArmState carrying a unit quaternion, else from the
+/// configured `base_orientation_world`).
 /// Produces: WireShape (topics::kShape) for every valid WireState the worker gets to;
 /// visualization_msgs/Marker LINE_STRIP (topics::kShapeMarker, frame "base_wire", decimated);
 /// model residual (topics::kModelResidual, geometry_msgs/PoseStamped: the pose
@@ -34,6 +36,7 @@
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/estimation/latest_mailbox.hpp"
+#include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
 #include "ftwire/sensing/collision_detector.hpp"
 #include "ftwire/sensing/model_monitor.hpp"
@@ -63,8 +66,9 @@ class ShapeService final : public service::Service {
   struct Arm {
     geometry::Pose b = geometry::Pose::Identity();
     bool moving = false;
-    std::int64_t receive_ns = 0;  ///< local steady time of reception, ns
-    std::int64_t stamp_ns = 0;    ///< ArmState header stamp (the samples' clock), ns
+    std::int64_t receive_ns = 0;           ///< local steady time of reception, ns
+    std::int64_t stamp_ns = 0;             ///< ArmState header stamp (the samples' clock), ns
+    std::optional<geometry::Mat3> base_R;  ///< base wire frame orientation in the world, if sent
   };
 
   void run();  ///< worker thread
@@ -76,6 +80,10 @@ class ShapeService final : public service::Service {
 
   // Configuration.
   std::string backend_name_ = "analytic";
+  double line_density_kg_m_ = 0.0;                    ///< loaded backend: ρA, kg/m
+  geometry::Vec3 gravity_world_{0.0, 0.0, -9.80665};  ///< m/s², world frame
+  /// Base wire frame orientation in the world used until an ArmState carries base_world.
+  geometry::Mat3 base_R_config_ = geometry::Mat3::Identity();
   rod::WireParams nominal_;
   estimation::ShapeOptions options_;
   std::string frame_id_ = "base_wire";
@@ -93,6 +101,7 @@ class ShapeService final : public service::Service {
   // Runtime.
   service::Context* ctx_ = nullptr;
   std::unique_ptr<estimation::ShapeBackend> backend_;      ///< worker thread only
+  estimation::LoadedBackend* loaded_ = nullptr;            ///< backend_ if it is the loaded one
   std::unique_ptr<sensing::ModelMonitor> monitor_;         ///< worker thread only
   std::unique_ptr<sensing::CollisionDetector> collision_;  ///< WireState callback only
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireShapePubSubType>> shape_pub_;

@@ -14,6 +14,10 @@
 /// RMS over the 41 points t_k = k·L/40 of |p_est(t_k) − p_true(t_k)| (mm). Prints mean and max over
 /// configurations, from one sample and from the mean of 20 samples at rest (sensor noise ÷ √20), plus the
 /// truth wrench fed to the model ("model only": what gravity and rest curvature alone cost).
+/// The last three columns ("loaded: ...") feed the same wrenches into estimation::LoadedBackend
+/// (gravity-loaded model: the preset's ρA, gravity in the base wire frame from the world's base
+/// pose, still no rest curvature): the true wrench, and the mean of 20 samples uncalibrated and
+/// calibrated (the same calibration, fitted with the gravity-free model as `ftwire calibrate`).
 ///
 /// Bias drift is off by default in both runs (as `ftwire calibrate`: a random walk of the bias is
 /// a tare's job, not a calibration's); `--drift 1` keeps it in the evaluation run.
@@ -27,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
 #include "ftwire/sensing/calibration_fit.hpp"
 #include "ftwire/sensing/rod_model_wrench.hpp"
@@ -104,9 +109,9 @@ int main(int argc, char** argv) {
   std::printf(
       "shape accuracy vs simulator truth, gravity on, bias drift %s; RMS along the wire (41 points), mm\n",
       drift ? "on" : "off");
-  std::printf("%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %s\n", "preset", "eval",
-              "cal used", "1 sample: raw", "1 sample: cal", "mean 20: raw", "mean 20: cal", "mean 20: offset",
-              "model only", "s");
+  std::printf("%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %s\n",
+              "preset", "eval", "cal used", "1 sample: raw", "1 sample: cal", "mean 20: raw", "mean 20: cal",
+              "mean 20: offset", "model only", "loaded: model", "loaded m20: raw", "loaded m20: cal", "s");
   std::printf("%-32s | (mean / max mm, over configurations)\n", "");
   for (const auto& preset : sim::wire_presets()) {
     if (!only.empty() && preset.name != only) continue;
@@ -171,10 +176,19 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "shape_accuracy: %s\n", error.c_str());
       return 2;
     }
-    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth;
+    ftwire::estimation::ShapeOptions lo = so;
+    lo.line_density_kg_m = preset.wire.rho_a;
+    lo.gravity_base = w.gravity_base();
+    auto loaded = ftwire::estimation::make_backend("loaded", model, lo, error);
+    if (!loaded) {
+      std::fprintf(stderr, "shape_accuracy: %s\n", error.c_str());
+      return 2;
+    }
+    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth, l_truth, l_raw_avg, l_cal_avg;
     int failed = 0;
-    auto add = [&](Stats& st, const Vec6& a, const std::vector<Vec3>& truth_points) {
-      const auto e = backend->estimate(a);
+    auto add = [&](Stats& st, const Vec6& a, const std::vector<Vec3>& truth_points,
+                   ftwire::estimation::ShapeBackend* be = nullptr) {
+      const auto e = (be != nullptr ? be : backend.get())->estimate(a);
       if (e.ok) {
         st.v.push_back(rms_mm(e.points, truth_points));
       } else {
@@ -191,15 +205,19 @@ int main(int argc, char** argv) {
       if (cal_offset) add(off_avg, cal_offset->apply(r.record.raw), r.truth_points);
       const auto e_truth = backend->estimate(r.truth_a);
       if (e_truth.ok) truth.v.push_back(rms_mm(e_truth.points, r.truth_points));
+      add(l_truth, r.truth_a, r.truth_points, loaded.get());
+      add(l_raw_avg, r.record.raw, r.truth_points, loaded.get());
+      if (cal) add(l_cal_avg, cal->apply(r.record.raw), r.truth_points, loaded.get());
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf(
         "%-16s %5zu %4zu/%-4d | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / "
         "%6.1f | "
-        "%6.1f / %6.1f | %.0f",
+        "%6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %.0f",
         preset.name.c_str(), rec.records.size(), used, n_cal, raw.mean(), raw.max(), calibrated.mean(),
         calibrated.max(), raw_avg.mean(), raw_avg.max(), cal_avg.mean(), cal_avg.max(), off_avg.mean(),
-        off_avg.max(), truth.mean(), truth.max(), secs);
+        off_avg.max(), truth.mean(), truth.max(), l_truth.mean(), l_truth.max(), l_raw_avg.mean(),
+        l_raw_avg.max(), l_cal_avg.mean(), l_cal_avg.max(), secs);
     if (failed > 0) std::printf("  (%d estimates failed)", failed);
     if (!cal_note.empty()) std::printf("  (no calibration: %s)", cal_note.c_str());
     std::printf("  snaps %d\n", rec.snaps);

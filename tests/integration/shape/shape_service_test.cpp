@@ -20,6 +20,7 @@
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/analytic_backend.hpp"
+#include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/rod/forward.hpp"
 #include "ftwire/test/domains.hpp"
@@ -306,12 +307,68 @@ TEST_F(ShapeService, ModelResidualAlarmAndCollisionEvents) {
   EXPECT_GT(ev.value(), 1.0);
 }
 
+TEST_F(ShapeService, LoadedBackendFollowsTheBaseOrientation) {
+  // Gravity in the base wire frame: from the configured base orientation (90° about world y)
+  // until an ArmState carries base_world, then from that. Expected shapes: the same
+  // LoadedBackend in this process with R_base_worldᵀ·g_world.
+  constexpr double kRhoA = 0.024;
+  const Vec3 g_world(0.0, 0.0, -9.80665);
+  const Eigen::Quaterniond q_cfg(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()));
+  start_service("  backend: loaded\n  line_density_kg_m: 0.024\n  base_orientation_world: [" +
+                std::to_string(q_cfg.w()) + ", 0, " + std::to_string(q_cfg.y()) +
+                ", 0]\n  monitor: {enabled: false}\n");
+  auto expected = [&](const geometry::Mat3& R) {
+    estimation::ShapeOptions o;
+    o.line_density_kg_m = kRhoA;
+    o.gravity_base = R.transpose() * g_world;
+    estimation::LoadedBackend b(rod::WireParams{}, o);
+    return b.estimate(kA);
+  };
+  auto max_err = [](const WireShape& s, const estimation::ShapeEstimate& e) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < e.points.size(); ++i)
+      m = std::max(m, (dds::from_point(s.points()[i]) - e.points[i]).norm());
+    return m;
+  };
+  // The service parsed the quaternion from 6 printed digits: compare with that orientation.
+  const Eigen::Quaterniond q_parsed(std::stod(std::to_string(q_cfg.w())), 0.0,
+                                    std::stod(std::to_string(q_cfg.y())), 0.0);
+  const auto e_cfg = expected(q_parsed.normalized().toRotationMatrix());
+  ASSERT_TRUE(e_cfg.ok) << e_cfg.error;
+  const auto s = roundtrip(kA);
+  ASSERT_TRUE(s.has_value()) << service_->stderr_text();
+  EXPECT_EQ(s->model(), "kirchhoff-loaded");
+  ASSERT_EQ(s->points().size(), e_cfg.points.size());
+  EXPECT_LT(max_err(*s, e_cfg), 1e-12);
+
+  // The base turns (world identity: gravity −z in the base frame): the shape follows.
+  wire_msgs::msg::ArmState arm;
+  arm.base_world(dds::to_msg(geometry::Pose::Identity()));
+  arm.b(dds::to_msg(geometry::Pose::Identity()));
+  const auto e_id = expected(geometry::Mat3::Identity());
+  ASSERT_TRUE(e_id.ok) << e_id.error;
+  ASSERT_GT(max_err(*s, e_id), 1e-3) << "the two orientations must give different shapes";
+  ASSERT_TRUE(wait_until(
+      [&] {
+        arm.header().stamp(dds::to_msg_time(dds::now_ns()));
+        arm_->publish(arm);
+        const auto t = roundtrip(kA, 200ms);
+        return t && max_err(*t, e_id) < 1e-12;
+      },
+      10s))
+      << service_->stderr_text();
+}
+
 TEST(ShapeServiceConfig, BadConfigIsOneLineNamingTheKeyAndExit2) {
   for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
            {"ftwire-shape:\n  nominal: {length: -1}\n", "ftwire-shape.nominal.length"},
            {"ftwire-shape:\n  nominal: {c: [1, 2]}\n", "ftwire-shape.nominal.c"},
            {"ftwire-shape:\n  points: 1\n", "ftwire-shape.points"},
            {"ftwire-shape:\n  backend: magic\n", "ftwire-shape.backend"},
+           {"ftwire-shape:\n  backend: loaded\n", "ftwire-shape.line_density_kg_m"},
+           {"ftwire-shape:\n  line_density_kg_m: -1\n", "ftwire-shape.line_density_kg_m"},
+           {"ftwire-shape:\n  gravity_world: [0, -9.8]\n", "ftwire-shape.gravity_world"},
+           {"ftwire-shape:\n  base_orientation_world: [2, 0, 0, 0]\n", "ftwire-shape.base_orientation_world"},
            {"ftwire-shape:\n  monitor: {sustain: 1}\n", "ftwire-shape.monitor.sustain"}}) {
     const std::string path = write_config("shape-bad", text);
     const auto [rc, err] = run_to_exit({binary("ftwire-shape"), "--config", path});

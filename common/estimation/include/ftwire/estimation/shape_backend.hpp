@@ -32,11 +32,13 @@ struct ShapeEstimate {
 
 /// Common options of every backend.
 struct ShapeOptions {
-  int points = 100;                ///< m ≥ 2 output points
-  bool stability = true;           ///< run the stability test (costs ≈ 5–10× a plain shape)
-  bool frames = false;             ///< also return the body frames at the points
-  bool self_intersection = false;  ///< analytic backend: check self-contact (slower)
-  int steps = 0;                   ///< analytic backend: integrator steps, 0 = rod default rule
+  int points = 100;                  ///< m ≥ 2 output points
+  bool stability = true;             ///< run the stability test (costs ≈ 5–10× a plain shape)
+  bool frames = false;               ///< also return the body frames at the points
+  bool self_intersection = false;    ///< analytic backend: check self-contact (slower)
+  int steps = 0;                     ///< analytic/loaded backend: integrator steps, 0 = default rule
+  double line_density_kg_m = 0.0;    ///< loaded backend: mass per length ρA of the wire, kg/m
+  Vec3 gravity_base = Vec3::Zero();  ///< loaded backend: gravity in the base wire frame, m/s²
   /// One-line error naming the field, nothing if valid.
   [[nodiscard]] std::optional<std::string> validate() const;
 };
@@ -55,7 +57,8 @@ class ShapeBackend {
   virtual ShapeEstimate estimate(const Vec6& a) = 0;
 };
 
-/// Creates a backend by name ("analytic"); nullptr and `error` set for an unknown name or bad
+/// Creates a backend by name ("analytic", "loaded": LoadedBackend with options.line_density_kg_m
+/// and options.gravity_base); nullptr and `error` set for an unknown name or bad
 /// options/parameters.
 std::unique_ptr<ShapeBackend> make_backend(const std::string& name, const rod::WireParams& params,
                                            const ShapeOptions& options, std::string& error);
