@@ -12,4 +12,5 @@ ftwire_add_library(control
     src/plant.cpp
     src/driver.cpp
     src/runner.cpp
+    src/experiment_pairs.cpp
   DEPS ftwire::rod ftwire::geometry Eigen3::Eigen)

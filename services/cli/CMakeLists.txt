@@ -7,6 +7,9 @@ set(requires_calibrate sensing)
 set(requires_plan planning)
 set(requires_task rod)
 set(requires_demo sim)
+set(requires_experiment sim)
+set(requires_experiment_control sim)
+set(requires_experiment_plan planning)
 set(commands "")
 foreach(file ${FTWIRE_CLI_COMMANDS})
   get_filename_component(cmd ${file} NAME_WE)
@@ -15,6 +18,9 @@ foreach(file ${FTWIRE_CLI_COMMANDS})
   endif()
   list(APPEND commands ${file})
 endforeach()
+if(NOT TARGET ftwire_sim)  # every experiment runs the simulated system
+  list(FILTER commands EXCLUDE REGEX "experiment_[a-z]+\\.cpp$")
+endif()
 # The CLI links every project library that exists (commands use them directly).
 set(FTWIRE_CLI_LIBS "")
 foreach(lib geometry rod sim sensing collision planning identification control estimation process bridge learning dds config service)
@@ -22,6 +28,11 @@ foreach(lib geometry rod sim sensing collision planning identification control e
     list(APPEND FTWIRE_CLI_LIBS ftwire::${lib})
   endif()
 endforeach()
-ftwire_add_executable(ftwire SOURCES main.cpp ${commands} demo/report.cpp
+# Shared orchestration of the whole system (demo, experiments): needs the simulator's presets.
+set(system_sources "")
+if(TARGET ftwire_sim)
+  file(GLOB system_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/*.cpp)
+endif()
+ftwire_add_executable(ftwire SOURCES main.cpp ${commands} demo/report.cpp ${system_sources}
   DEPS ${FTWIRE_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)

@@ -6,9 +6,18 @@
 ///
 ///   ftwire calibrate --sim PRESET [--samples N] [--seed S] [--average N] [--no-gravity]
 ///                    [--drift] [--record CSV] --out FILE [model and fit options]
-///   ftwire calibrate --from CSV --out FILE [--ordered] [model and fit options]
-///   model: [--model PRESET] [--c c1,c2,c3] [--length L]   (default: the --sim preset;
-///          required for --from unless given)      fit: [--max-fit-rms MM] [--min-markers N]
+///   ftwire calibrate --from CSV --out FILE [--ordered] [--gravity gx,gy,gz [--rho-a X]]
+///                    [model and fit options]
+///   model: [--model PRESET] [--c c1,c2,c3] [--length L] [--rho-a X]   (default: the --sim
+///          preset; required for --from unless given)
+///   fit:   [--max-fit-rms MM] [--min-markers N] [--gravity-free-fit]
+///
+/// Model wrench of a sample: with gravity (--sim without --no-gravity, or --from with --gravity)
+/// the gravity-aware fit of sensing/loaded_model_wrench.hpp — the loaded rod (line density ρA:
+/// --rho-a X kg/m, default the model preset's; gravity in the BASE WIRE frame: the world's for
+/// --sim, --gravity gx,gy,gz m/s² for --from) fitted to the markers, seeded by the gravity-free
+/// fit of common/rod; otherwise (or with --gravity-free-fit) the gravity-free fit alone, which
+/// under gravity learns the wire's weight into the calibration.
 ///
 /// --sim: the simulator runs in-process (sim::World with its raw sensor model: gripper weight,
 /// bias, cross-talk, quadratic non-linearity, noise; spikes off; bias drift only with --drift,
@@ -55,6 +64,7 @@
 #include "ftwire/sensing/calibration.hpp"
 #include "ftwire/sensing/calibration_fit.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
+#include "ftwire/sensing/loaded_model_wrench.hpp"
 #include "ftwire/sensing/rod_model_wrench.hpp"
 #include "ftwire/sensing/sim_recording.hpp"
 #include "ftwire/sim/presets.hpp"
@@ -83,6 +93,9 @@ struct Options {
   std::string average_text = "20";
   std::string max_fit_rms_text = "5";
   std::string min_markers_text = "4";
+  std::string gravity_text;
+  std::string rho_a_text;
+  bool gravity_free_fit = false;
   bool no_gravity = false;
   bool drift = false;
   bool ordered = false;
@@ -109,7 +122,8 @@ long parse_int(const std::string& s, const char* option, long lo, long hi) {
   return static_cast<long>(v);
 }
 
-rod::WireParams model_params(const Options& o) {
+/// `rho_a` (kg/m): the model preset's line density, nothing without a preset.
+rod::WireParams model_params(const Options& o, std::optional<double>* rho_a = nullptr) {
   rod::WireParams p;
   const std::string preset = !o.model_preset.empty() ? o.model_preset : o.sim_preset;
   if (!preset.empty()) {
@@ -118,6 +132,7 @@ rod::WireParams model_params(const Options& o) {
       p.c = w.c;
       p.L = w.L;
       p.radius = w.radius;
+      if (rho_a != nullptr) *rho_a = w.rho_a;
     } catch (const std::invalid_argument& e) {
       throw BadInput(e.what());
     }
@@ -179,7 +194,26 @@ int run(const Options& o) {
   if (o.sim_preset.empty() == o.from.empty()) throw BadInput("choose one source: --sim PRESET or --from CSV");
   if (o.out.empty()) throw BadInput("--out FILE is required");
   if (!o.record.empty() && o.sim_preset.empty()) throw BadInput("--record needs --sim");
-  const rod::WireParams params = model_params(o);
+  if (!o.gravity_text.empty() && o.from.empty())
+    throw BadInput("--gravity is for --from (--sim uses the simulator's gravity)");
+  std::optional<double> rho_a;
+  const rod::WireParams params = model_params(o, &rho_a);
+  if (!o.rho_a_text.empty()) {
+    rho_a = parse_number(o.rho_a_text, "--rho-a");
+    if (!(*rho_a >= 0.0)) throw BadInput("--rho-a: must be >= 0 (kg/m)");
+  }
+  // Gravity in the base wire frame for the loaded model fit (none = gravity-free fit).
+  std::optional<geometry::Vec3> gravity_base;
+  if (!o.gravity_text.empty()) {
+    std::stringstream ss(o.gravity_text);
+    std::string cell;
+    std::vector<double> g;
+    while (std::getline(ss, cell, ',')) g.push_back(parse_number(cell, "--gravity"));
+    if (g.size() != 3)
+      throw BadInput("--gravity: expected 3 comma-separated components gx,gy,gz (m/s², base wire frame)");
+    gravity_base = geometry::Vec3(g[0], g[1], g[2]);
+    if (!rho_a) throw BadInput("--gravity needs the wire's line density: --rho-a X (kg/m) or --model PRESET");
+  }
   const double max_fit_rms_mm = parse_number(o.max_fit_rms_text, "--max-fit-rms");
   if (!(max_fit_rms_mm > 0.0)) throw BadInput("--max-fit-rms: must be > 0 (mm)");
   const auto min_markers = static_cast<std::size_t>(parse_int(o.min_markers_text, "--min-markers", 3, 1000));
@@ -232,6 +266,7 @@ int run(const Options& o) {
                     {"unsettled", rec.unsettled},
                     {"simulated_s", 1e-9 * static_cast<double>(world->time_ns())}};
     if (!o.record.empty()) write_csv(o.record, records, truth);
+    if (!o.no_gravity) gravity_base = world->gravity_base();
   } else {
     if (auto e = sensing::read_calibration_csv(o.from, records)) throw BadInput(*e);
     if (records.empty()) throw BadInput("calibration csv '" + o.from + "': no data rows");
@@ -245,7 +280,18 @@ int run(const Options& o) {
   po.min_markers = min_markers;
   po.seed = sensing::PairBuildOptions::Seed::kRaw;
   std::vector<double> fit_rms;
-  const sensing::ModelWrenchFn base_fit = sensing::make_rod_model_wrench(params, fo);
+  const bool loaded = gravity_base.has_value() && !o.gravity_free_fit && rho_a.value_or(0.0) > 0.0 &&
+                      gravity_base->norm() > 0.0;
+  if (gravity_base && !rho_a) throw BadInput("the loaded model fit needs --rho-a X (kg/m)");
+  sensing::ModelWrenchFn base_fit;
+  if (loaded) {
+    sensing::LoadedFitOptions lo;
+    lo.ordered = o.ordered;
+    lo.seed_fit = fo;
+    base_fit = sensing::make_loaded_model_wrench(params, *rho_a, *gravity_base, lo);
+  } else {
+    base_fit = sensing::make_rod_model_wrench(params, fo);
+  }
   const sensing::ModelWrenchFn fit = [&](const std::vector<geometry::Vec3>& m,
                                          const std::optional<geometry::Vec6>& s) {
     sensing::ModelFit f = base_fit(m, s);
@@ -256,6 +302,11 @@ int run(const Options& o) {
   const sensing::CalibrationFitResult r = sensing::fit_linear_calibration(pairs.pairs);
   json j;
   j["source"] = source;
+  j["model"] = loaded ? "kirchhoff-loaded" : "kirchhoff";
+  if (loaded) {
+    j["rho_a"] = *rho_a;
+    j["gravity_base"] = {(*gravity_base)(0), (*gravity_base)(1), (*gravity_base)(2)};
+  }
   j["records"] = records.size();
   j["used"] = pairs.pairs.size();
   j["rejected"] = pairs.rejected;
@@ -287,8 +338,9 @@ int run(const Options& o) {
 
   static const char* kAxis[] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
   std::ostringstream t;
-  t << "calibration from " << source << ": " << pairs.pairs.size() << " of " << records.size()
-    << " samples used (" << pairs.rejected << " rejected), condition " << std::setprecision(3) << r.condition
+  t << "calibration from " << source << " (model " << (loaded ? "kirchhoff-loaded" : "kirchhoff")
+    << "): " << pairs.pairs.size() << " of " << records.size() << " samples used (" << pairs.rejected
+    << " rejected), condition " << std::setprecision(3) << r.condition
     << "\n  axis    unit    RMS before    RMS after\n";
   for (int i = 0; i < 6; ++i) {
     t << "  " << std::left << std::setw(7) << kAxis[i] << std::setw(8) << (i < 3 ? "N·m" : "N") << std::right
@@ -320,6 +372,12 @@ std::function<int()> setup_calibrate(CLI::App& app) {
   app.add_flag("--ordered", o->ordered, "markers are ordered from the base (e.g. shared/data)");
   app.add_option("--max-fit-rms", o->max_fit_rms_text, "reject shape fits above this RMS (mm, default 5)");
   app.add_option("--min-markers", o->min_markers_text, "reject samples with fewer markers (default 4)");
+  app.add_option("--gravity", o->gravity_text,
+                 "from: gravity gx,gy,gz in the base wire frame (m/s²): fit the gravity-loaded model");
+  app.add_option("--rho-a", o->rho_a_text,
+                 "wire line density for the loaded model (kg/m, default the preset's)");
+  app.add_flag("--gravity-free-fit", o->gravity_free_fit,
+               "fit the gravity-free model even with gravity on (learns the weight into the calibration)");
   return [o]() -> int {
     try {
       return run(*o);

@@ -1,0 +1,49 @@
+#pragma once
+/// @file The services' configuration file (ftwire.yaml) that `ftwire demo` and the experiments
+/// write: every service on one private DDS domain, the simulated world with gravity, a calibrated
+/// sensor (or the raw one), the arm's positioning noise, and per-service sections.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ftwire/sim/wire.hpp"
+
+namespace ftwire::cli::system {
+
+/// The demo's five services; an experiment may add ftwire-plan or leave ftwire-identify out.
+std::vector<std::string> default_services();
+
+struct SystemConfig {
+  std::string preset = "nitinol-3mm-820";  ///< wire preset of the simulated world
+  std::uint64_t seed = 1;                  ///< the world's seed (noise streams, spikes)
+  std::string sim_mode = "realtime";       ///< ftwire-sim `mode`
+  double sim_speed = 1.0;                  ///< realtime: simulated seconds per wall second
+  /// Start pose of the second gripper, YAML of the world's `initial_b` ({position, rpy} or a
+  /// 4×4 matrix); empty = the world's default.
+  std::string initial_b;
+  bool raw_sensor = false;              ///< keep the sensor's cross-talk and non-linearity
+  double arm_position_noise = 0.0;      ///< m per world axis per command (reference: 0.010)
+  double arm_rotation_noise_deg = 0.0;  ///< degrees per world axis per command (reference: 3)
+  /// ftwire-shape's collision detector (unexplained wrench jumps → COLLISION events, which stop
+  /// ftwire-arm). The experiments switch it off: the simulator reports true contacts itself, and
+  /// the arm noise's 10 mm jumps trip the detector (measured: false stops in both experiments).
+  bool shape_collision_detector = true;
+  std::string identify_cost = "differential";
+  bool identify_round = false;
+  /// `ftwire-arm:` section as a YAML flow mapping.
+  std::string arm_section = "{samples: 10, tolerance: 0.05}";
+  /// `ftwire-plan:` section as a YAML flow mapping (used when ftwire-plan is a service).
+  std::string plan_section = "{}";
+  std::vector<std::string> services = default_services();
+};
+
+/// `{position: [x, y, z], rpy: [r, p, y]}` (m, rad) for SystemConfig::initial_b.
+std::string pose_yaml(const std::vector<double>& xyz_rpy);
+/// A 4×4 row-major matrix literal for SystemConfig::initial_b.
+std::string pose_yaml(const geometry::Pose& b);
+
+/// The file's text for `domain`; identification state goes to dir/identify-state.json.
+/// @throws std::invalid_argument for an unknown preset.
+std::string config_yaml(const SystemConfig& c, const sim::Wire& wire, int domain, const std::string& dir);
+
+}  // namespace ftwire::cli::system

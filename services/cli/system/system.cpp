@@ -1,0 +1,385 @@
+#include "system/system.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include "ftwire/bridge/scene.hpp"
+#include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/topics.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
+#include "ftwire/sim/presets.hpp"
+
+namespace ftwire::cli::system {
+namespace {
+using namespace std::chrono_literals;
+namespace topics = dds::topics;
+namespace S = wire_msgs::msg::TaskStatus_Constants;
+
+volatile sig_atomic_t g_interrupted = 0;
+void on_interrupt(int) { g_interrupted = 1; }
+}  // namespace
+
+void install_interrupt_handler() {
+  signal(SIGINT, on_interrupt);
+  signal(SIGTERM, on_interrupt);
+}
+
+bool interrupted() { return g_interrupted != 0; }
+
+System::System(const std::string& dir, std::string client, std::uint64_t seed)
+    : dir_(std::filesystem::absolute(dir).lexically_normal().string()),
+      client_(std::move(client) + "-" + std::to_string(getpid())),
+      seed_(seed) {
+  std::filesystem::create_directories(dir_);
+}
+
+System::~System() { shutdown(); }
+
+double System::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+void System::say(const std::string& s) const {
+  std::printf("[%6.1fs] %s\n", elapsed(), s.c_str());
+  std::fflush(stdout);
+}
+
+// The domain must be ours alone: services left on it by another run (a demo killed without
+// cleanup, another user's demo with the same seed) would interleave their raw wrench, wire state
+// and arm state with ours — the sensing spike test then flags almost every sample, and commands
+// reach both worlds. A domain is free when no Health writer is discovered on it within 3 s.
+void System::open_domain(int fixed_domain) {
+  const bool fixed = fixed_domain >= 0;
+  const int first = fixed ? fixed_domain : 180 + static_cast<int>(seed_ % 50);
+  for (int attempt = 0; attempt < (fixed ? 1 : 50); ++attempt) {
+    check();
+    const int d = fixed ? first : 180 + (first - 180 + attempt) % 50;
+    dds::ParticipantConfig pc;
+    pc.domain_id = d;
+    pc.name = client_;
+    std::string error;
+    participant_ = dds::Participant::create(pc, &error);
+    if (!participant_) throw Abort("middleware error: " + error);
+    health_ =
+        std::make_unique<decltype(health_)::element_type>(participant_, topics::kHealth, dds::Role::kHealth);
+    // Discovery takes up to a couple of seconds: busy as soon as a Health writer is matched or a
+    // sample arrives.
+    const auto t_probe = std::chrono::steady_clock::now();
+    bool busy = false;
+    while (!busy && std::chrono::steady_clock::now() - t_probe < 3s) {
+      busy = health_->matched() > 0 || health_->received() > 0;
+      if (!busy) std::this_thread::sleep_for(50ms);
+    }
+    if (!busy) {
+      domain_ = d;
+      return;
+    }
+    health_->wait_for_count(1, 1500ms);  // to name the service
+    const auto heard = health_->take_all();
+    const std::string who = heard.empty() ? std::string("a service") : heard.front().service();
+    health_.reset();
+    participant_.reset();
+    if (fixed)
+      throw Abort("DDS domain " + std::to_string(d) + " is in use (" + who +
+                  " is running there, left by another run?); pick another --domain");
+    say("DDS domain " + std::to_string(d) + " is in use (" + who + " is running there), trying the next");
+  }
+  throw Abort("no free DDS domain in 180..229");
+}
+
+const sim::Wire& System::write_config(const SystemConfig& config) {
+  try {
+    wire_ = sim::preset(config.preset);
+  } catch (const std::exception& e) {
+    throw Abort(e.what());
+  }
+  services_ = config.services;
+  std::filesystem::remove(dir_ + "/identify-state.json");
+  const std::string path = dir_ + "/ftwire.yaml";
+  std::ofstream c(path);
+  c << config_yaml(config, wire_, domain_, dir_);
+  if (!c) throw Abort("cannot write " + path);
+  return wire_;
+}
+
+void System::connect(std::function<void(const wire_msgs::msg::WireState&)> on_state) {
+  if (!participant_) throw Abort("no DDS domain opened");
+  using StateSub = dds::Subscriber<wire_msgs::msg::WireStatePubSubType>;
+  StateSub::Callback cb;
+  if (on_state)
+    cb = [f = std::move(on_state)](const wire_msgs::msg::WireState& s, const dds::SampleMeta&) { f(s); };
+  state_ = std::make_unique<StateSub>(participant_, topics::kWireState, dds::Role::kSensorStream, cb);
+  arm_ = std::make_unique<decltype(arm_)::element_type>(
+      participant_, topics::kArmState, dds::Role::kSensorStream,
+      dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>::Callback{});
+  truth_ = std::make_unique<decltype(truth_)::element_type>(
+      participant_, topics::kTruth, dds::Role::kSensorStream,
+      dds::Subscriber<wire_msgs::msg::WireTruthPubSubType>::Callback{}, dds::QosOptions{}, 4);
+  shape_ = std::make_unique<decltype(shape_)::element_type>(
+      participant_, topics::kShape, dds::Role::kSensorStream,
+      dds::Subscriber<wire_msgs::msg::WireShapePubSubType>::Callback{}, dds::QosOptions{}, 4);
+  params_ =
+      std::make_unique<decltype(params_)::element_type>(participant_, topics::kParams, dds::Role::kLatched);
+  status_ = std::make_unique<decltype(status_)::element_type>(participant_, topics::kTaskStatus,
+                                                              dds::Role::kReliable);
+  events_ = std::make_unique<decltype(events_)::element_type>(
+      participant_, topics::kEvents, dds::Role::kReliable,
+      dds::Subscriber<wire_msgs::msg::EventPubSubType>::Callback{}, dds::QosOptions{}, 256);
+  task_ = std::make_unique<decltype(task_)::element_type>(participant_, topics::kTaskRequest,
+                                                          dds::Role::kCommand);
+}
+
+void System::start_children() {
+  const std::string bin = process::executable_dir();
+  std::filesystem::create_directories(dir_ + "/logs");
+  for (const auto& name : services_) {
+    std::string exe = bin;
+    exe += "/";
+    exe += name;
+    if (!std::filesystem::exists(exe)) throw Abort("missing binary " + exe + " (build the project first)");
+    children_.emplace_back(name, std::make_unique<process::ChildProcess>(
+                                     std::vector<std::string>{exe, "--config", dir_ + "/ftwire.yaml"},
+                                     std::vector<std::string>{}, dir_ + "/logs", name));
+  }
+  say("started " + std::to_string(children_.size()) + " services on DDS domain " + std::to_string(domain_) +
+      " (logs in " + dir_ + "/logs)");
+}
+
+void System::check() {
+  if (interrupted()) throw Abort("interrupted");
+  for (auto& [name, child] : children_) {
+    if (auto rc = child->wait(0ms)) {
+      std::string err = child->stderr_text();
+      while (!err.empty() && err.back() == '\n') err.pop_back();
+      const auto nl = err.rfind('\n');
+      throw Abort(name + " exited with code " + std::to_string(*rc) + ": " +
+                  (nl == std::string::npos ? err : err.substr(nl + 1)));
+    }
+  }
+}
+
+void System::sleep_checked(std::chrono::milliseconds d) {
+  const auto end = std::chrono::steady_clock::now() + d;
+  while (std::chrono::steady_clock::now() < end) {
+    check();
+    std::this_thread::sleep_for(20ms);
+  }
+}
+
+void System::wait_healthy(bool sensor_check, std::chrono::seconds timeout) {
+  std::map<std::string, bool> ok;
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (ok.size() < services_.size()) {
+    check();
+    if (std::chrono::steady_clock::now() > end)
+      throw Abort("services did not report healthy within " + std::to_string(timeout.count()) + " s");
+    for (const auto& h : health_->take_all()) {
+      if (h.state() == 1 || h.state() == 2) ok[h.service()] = true;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  say("all services healthy");
+  if (!sensor_check) return;
+  // Sensor chain check against the truth (evaluation only): mean of the wire state over 0.5 s.
+  sleep_checked(1000ms);
+  geometry::Vec6 sum = geometry::Vec6::Zero();
+  int n = 0;
+  for (int k = 0; k < 25; ++k) {
+    if (const auto s = state_->latest(); s && estimation::wire_flags::is_valid(s->flags())) {
+      sum += dds::from_array(s->a());
+      ++n;
+    }
+    sleep_checked(20ms);
+  }
+  if (const auto s = state_->latest(); s && !estimation::wire_flags::is_valid(s->flags())) {
+    char b[64];
+    std::snprintf(b, sizeof b, "sensor check: wire state flagged 0x%x", s->flags());
+    say(b);
+  }
+  if (const auto tr = truth_->latest(); tr && n > 0) {
+    const geometry::Vec6 a_meas = sum / n;
+    const geometry::Vec6 a_true = dds::from_array(tr->a());
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "sensor check: |a_meas - a_true| = %.4f (torque %.4f N·m, force %.4f N), |a_true| = %.3f",
+                  (a_meas - a_true).norm(), (a_meas - a_true).head<3>().norm(),
+                  (a_meas - a_true).tail<3>().norm(), a_true.norm());
+    say(line);
+    for (int i = 0; i < 6; ++i) std::printf("   a[%d] meas %+.4f true %+.4f\n", i, a_meas[i], a_true[i]);
+  }
+}
+
+Identified System::identify(const IdentifyOptions& o) {
+  const auto t = std::chrono::steady_clock::now();
+  const std::string bin = process::executable_dir();
+  char nominal[64];
+  std::snprintf(nominal, sizeof nominal, "%.6g", o.nominal_c);
+  process::ChildProcess ex({bin + "/ftwire",
+                            "identify",
+                            "--excite",
+                            "--domain",
+                            std::to_string(domain_),
+                            "--seed",
+                            std::to_string(seed_),
+                            "--poses",
+                            std::to_string(o.poses),
+                            "--timeout",
+                            std::to_string(static_cast<int>(o.timeout_s)),
+                            "--nominal-c",
+                            nominal,
+                            nominal,
+                            nominal,
+                            "--nominal-length",
+                            std::to_string(o.nominal_length),
+                            "--max-translation",
+                            std::to_string(o.max_translation),
+                            "--max-rotation",
+                            std::to_string(o.max_rotation)},
+                           {}, dir_ + "/logs", "identify-excite");
+  say("identification: exciting the wire (ftwire identify --excite)");
+  while (!ex.wait(0ms)) {
+    try {
+      check();
+    } catch (...) {
+      ex.terminate();
+      throw;
+    }
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() > o.limit_s) {
+      ex.terminate();
+      throw Abort("identification did not finish within " + std::to_string(static_cast<int>(o.limit_s)) +
+                  " s");
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  Identified r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  // The latched parameters are the result; the command's JSON says whether they converged.
+  const auto p = params_->latest();
+  if (!p) throw Abort("identification produced no parameters: " + ex.stdout_text() + ex.stderr_text());
+  r.params.c = {p->c()[0], p->c()[1], p->c()[2]};
+  r.params.L = p->length();
+  r.c = p->c();
+  r.sigma_c = p->sigma_c();
+  r.sigma_length = p->sigma_length();
+  r.converged = p->converged();
+  r.samples = p->samples();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "identified c = (%.4f, %.4f, %.4f) N·m², L = %.4f m (%s, %u samples, %.1f s)", p->c()[0],
+                p->c()[1], p->c()[2], p->length(), p->converged() ? "converged" : "not converged",
+                p->samples(), r.seconds);
+  say(line);
+  return r;
+}
+
+std::optional<geometry::Vec6> System::valid_wire_state(int tries) {
+  for (int k = 0; k < tries; ++k) {
+    if (const auto s = state_->latest(); s && estimation::wire_flags::is_valid(s->flags()))
+      return dds::from_array(s->a());
+    sleep_checked(50ms);
+  }
+  return std::nullopt;
+}
+
+std::optional<geometry::Pose> System::arm_pose() {
+  if (const auto a = arm_->latest()) return dds::from_msg(a->b());
+  return std::nullopt;
+}
+
+void System::wait_for_arm(std::chrono::seconds timeout) {
+  if (!task_->wait_for_readers(1, timeout)) throw Abort("ftwire-arm does not subscribe task requests");
+  sleep_checked(500ms);  // let the arm's status writer match us too
+}
+
+TaskResult System::run_task(wire_msgs::msg::TaskRequest req, double timeout_s,
+                            const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status) {
+  TaskResult r;
+  const auto t = std::chrono::steady_clock::now();
+  req.request_id(next_id_++);
+  req.client(client_);
+  if (!task_->publish(req)) throw Abort("cannot publish the task request");
+  while (true) {
+    check();
+    for (const auto& s : status_->take_all()) {
+      if (s.client() != client_ || s.request_id() != req.request_id()) continue;
+      r.last = s;
+      if (on_status) on_status(s);
+    }
+    if (r.last && r.last->state() >= S::SUCCEEDED) break;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() > timeout_s) {
+      wire_msgs::msg::TaskRequest stop;
+      stop.request_id(next_id_++);
+      stop.client(client_);
+      stop.kind(wire_msgs::msg::TaskRequest_Constants::STOP);
+      task_->publish(stop);
+      r.timed_out = true;
+      r.reason = "timeout";
+      break;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  if (r.last) {
+    r.reached = r.last->state() == S::SUCCEEDED;
+    r.steps = static_cast<int>(r.last->step());
+    r.error = r.last->error();
+    if (r.reason.empty()) r.reason = r.last->reason();
+  }
+  return r;
+}
+
+void System::publish_scene(const collision::Scene& scene) {
+  if (!scene_)
+    scene_ =
+        std::make_unique<decltype(scene_)::element_type>(participant_, topics::kScene, dds::Role::kLatched);
+  if (!scene_->publish(bridge::to_msg(scene))) throw Abort("cannot publish the scene");
+}
+
+std::optional<wire_msgs::msg::PlanResult> System::plan(wire_msgs::msg::PlanRequest req, double timeout_s) {
+  if (!planner_) {
+    planner_ = std::make_unique<decltype(planner_)::element_type>(participant_, topics::kPlanRequest,
+                                                                  topics::kPlanResult, client_ + "-plan");
+    if (!planner_->wait_for_peer(20s))
+      throw Abort("no ftwire-plan answered on DDS domain " + std::to_string(domain_));
+    sleep_checked(500ms);
+  }
+  check();
+  return planner_->call(std::move(req), std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)));
+}
+
+std::string System::stop_children() {
+  std::string failure;
+  // Reverse start order: the arm first, the simulator last.
+  for (std::size_t i = children_.size(); i-- > 0;) children_[i].second->signal(SIGTERM);
+  for (std::size_t i = children_.size(); i-- > 0;) {
+    const auto& [name, child] = children_[i];
+    const int rc = child->terminate(10s);
+    if (rc != 0 && failure.empty()) failure = name + " exited with code " + std::to_string(rc);
+  }
+  children_.clear();
+  return failure;
+}
+
+std::string System::shutdown() {
+  std::string failure = stop_children();
+  planner_.reset();
+  scene_.reset();
+  task_.reset();
+  events_.reset();
+  status_.reset();
+  params_.reset();
+  shape_.reset();
+  truth_.reset();
+  arm_.reset();
+  state_.reset();
+  health_.reset();
+  participant_.reset();
+  return failure;
+}
+
+}  // namespace ftwire::cli::system
