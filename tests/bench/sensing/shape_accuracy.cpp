@@ -17,7 +17,10 @@
 /// The last three columns ("loaded: ...") feed the same wrenches into estimation::LoadedBackend
 /// (gravity-loaded model: the preset's ρA, gravity in the base wire frame from the world's base
 /// pose, still no rest curvature): the true wrench, and the mean of 20 samples uncalibrated and
-/// calibrated (the same calibration, fitted with the gravity-free model as `ftwire calibrate`).
+/// calibrated (the same calibration, fitted with the gravity-free model as `ftwire calibrate
+/// --gravity-free-fit`). The column "loaded m20: cal(loaded)" uses a calibration fitted with the
+/// gravity-aware model wrench (sensing/loaded_model_wrench.hpp: loaded rod fitted to the markers,
+/// as `ftwire calibrate --sim` does with gravity on) and the loaded backend.
 ///
 /// Bias drift is off by default in both runs (as `ftwire calibrate`: a random walk of the bias is
 /// a tare's job, not a calibration's); `--drift 1` keeps it in the evaluation run.
@@ -34,6 +37,7 @@
 #include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
 #include "ftwire/sensing/calibration_fit.hpp"
+#include "ftwire/sensing/loaded_model_wrench.hpp"
 #include "ftwire/sensing/rod_model_wrench.hpp"
 #include "ftwire/sensing/sim_recording.hpp"
 #include "ftwire/sim/presets.hpp"
@@ -109,9 +113,12 @@ int main(int argc, char** argv) {
   std::printf(
       "shape accuracy vs simulator truth, gravity on, bias drift %s; RMS along the wire (41 points), mm\n",
       drift ? "on" : "off");
-  std::printf("%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %s\n",
-              "preset", "eval", "cal used", "1 sample: raw", "1 sample: cal", "mean 20: raw", "mean 20: cal",
-              "mean 20: offset", "model only", "loaded: model", "loaded m20: raw", "loaded m20: cal", "s");
+  std::printf(
+      "%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %4s | "
+      "%s\n",
+      "preset", "eval", "cal used", "1 sample: raw", "1 sample: cal", "mean 20: raw", "mean 20: cal",
+      "mean 20: offset", "model only", "loaded: model", "loaded m20: raw", "loaded m20: cal",
+      "loaded m20: cal(loaded)", "used", "s");
   std::printf("%-32s | (mean / max mm, over configurations)\n", "");
   for (const auto& preset : sim::wire_presets()) {
     if (!only.empty() && preset.name != only) continue;
@@ -125,7 +132,9 @@ int main(int argc, char** argv) {
     std::string cal_note;
     std::optional<sensing::LinearCalibration> cal;
     std::optional<sensing::LinearCalibration> cal_offset;  // gain fixed to I: o = mean(a_fit − w)
+    std::optional<sensing::LinearCalibration> cal_loaded;  // fitted with the loaded model wrench
     std::size_t used = 0;
+    std::size_t used_loaded = 0;
     {
       const sim::WorldConfig wc = world(preset.name, 1, true, false);
       sim::World w(wc);
@@ -152,6 +161,15 @@ int main(int argc, char** argv) {
           cal = fit.calibration;
         } else {
           cal_note = fit.error;
+        }
+        const auto lpairs = sensing::build_calibration_pairs(
+            records, sensing::make_loaded_model_wrench(model, preset.wire.rho_a, w.gravity_base()));
+        used_loaded = lpairs.pairs.size();
+        const auto lfit = sensing::fit_linear_calibration(lpairs.pairs);
+        if (lfit.ok) {
+          cal_loaded = lfit.calibration;
+        } else {
+          cal_note += (cal_note.empty() ? "" : "; ") + std::string("loaded: ") + lfit.error;
         }
       }
     }
@@ -184,7 +202,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "shape_accuracy: %s\n", error.c_str());
       return 2;
     }
-    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth, l_truth, l_raw_avg, l_cal_avg;
+    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth, l_truth, l_raw_avg, l_cal_avg, l_lcal_avg;
     int failed = 0;
     auto add = [&](Stats& st, const Vec6& a, const std::vector<Vec3>& truth_points,
                    ftwire::estimation::ShapeBackend* be = nullptr) {
@@ -208,16 +226,18 @@ int main(int argc, char** argv) {
       add(l_truth, r.truth_a, r.truth_points, loaded.get());
       add(l_raw_avg, r.record.raw, r.truth_points, loaded.get());
       if (cal) add(l_cal_avg, cal->apply(r.record.raw), r.truth_points, loaded.get());
+      if (cal_loaded) add(l_lcal_avg, cal_loaded->apply(r.record.raw), r.truth_points, loaded.get());
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf(
         "%-16s %5zu %4zu/%-4d | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / "
         "%6.1f | "
-        "%6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %.0f",
+        "%6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %4zu | %.0f",
         preset.name.c_str(), rec.records.size(), used, n_cal, raw.mean(), raw.max(), calibrated.mean(),
         calibrated.max(), raw_avg.mean(), raw_avg.max(), cal_avg.mean(), cal_avg.max(), off_avg.mean(),
         off_avg.max(), truth.mean(), truth.max(), l_truth.mean(), l_truth.max(), l_raw_avg.mean(),
-        l_raw_avg.max(), l_cal_avg.mean(), l_cal_avg.max(), secs);
+        l_raw_avg.max(), l_cal_avg.mean(), l_cal_avg.max(), l_lcal_avg.mean(), l_lcal_avg.max(), used_loaded,
+        secs);
     if (failed > 0) std::printf("  (%d estimates failed)", failed);
     if (!cal_note.empty()) std::printf("  (no calibration: %s)", cal_note.c_str());
     std::printf("  snaps %d\n", rec.snaps);

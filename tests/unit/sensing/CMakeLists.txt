@@ -4,3 +4,9 @@ ftwire_add_gtest(test_sensing
 ftwire_add_gtest(test_sensing_netft
   SOURCES test_netft.cpp
   DEPS ftwire::sensing Threads::Threads LABELS unit TIMEOUT 60)
+# Gravity-aware model wrench (header-only, needs the simulator's loaded rod and common/rod).
+if(TARGET ftwire_sensing_sim)
+  ftwire_add_gtest(test_sensing_loaded_fit
+    SOURCES test_loaded_model_wrench.cpp
+    DEPS ftwire::sensing_sim LABELS unit TIMEOUT 120)
+endif()
