@@ -22,6 +22,8 @@
 #include "ftwire/rod/forward.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/rod/shooting.hpp"
+#include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/sim/world.hpp"
 #include "system/shape_error.hpp"
 #include "system/system.hpp"
 
@@ -39,11 +41,11 @@ struct DemoOptions {
   int domain = -1;
   int goals = 0;            ///< 0 = 2 (quick) or 4
   bool raw_sensor = false;  ///< keep the sensor's cross-talk and non-linearity (uncalibrated)
-  /// Identification cost. `differential` (fit δa between rest poses) by default: the simulated
-  /// wire has gravity, which the gravity-free model cannot explain; its wrench is nearly the same
-  /// at nearby rest poses and largely cancels in the differences, while the absolute cost absorbs
-  /// it into c1 (measured, Nitinol 3 mm: c1 off by 11…14 % absolute, by ≤ 3 % differential).
-  std::string cost = "differential";
+  /// Identification cost: `absolute` with the gravity-aware (loaded) model and noise-weighted
+  /// residuals (system::SystemConfig::gravity_models). Measured (identification_study, gravity on,
+  /// sensor noise): ≤ 2.4 % on every Nitinol preset after 10 samples; the differential cost of the
+  /// gravity-free model reached ≤ 3.3 % on Nitinol 3 mm but 8–16 % on Nitinol 2 mm.
+  std::string cost = "absolute";
   /// Excitation: poses (0 = 10 quick, 14 full) within max_translation / max_rotation of the start
   /// pose. 6 poses in 0.06 m / 0.35 rad left c1 (torsion) poorly observed: σ_c1 ≈ 2.4 % and no
   /// convergence; 10 poses in 0.1 m / 0.6 rad converge in about 13 s with all four within 2 %.
@@ -69,6 +71,7 @@ class Demo {
   system::System sys_;
   demo::Record rec_;
   rod::WireParams identified_;
+  double rho_a_ = 0.0;  ///< line density of the simulated wire, kg/m (a known material property)
   std::mutex mutex_;
   double last_wrench_t_ = -1.0;
 };
@@ -144,8 +147,12 @@ void Demo::run_goal(int index, const Vec6& a_goal) {
   sys_.sleep_checked(600ms);  // fresh truth and shape after the last step
   if (const auto tr = sys_.truth()) g.true_shape = system::to_points(tr->points());
   if (const auto sh = sys_.shape()) g.estimated_shape = system::to_points(sh->points());
-  g.goal_shape = system::model_shape(identified_, a_goal,
-                                     static_cast<int>(std::max<std::size_t>(2, g.true_shape.size())));
+  // The goal shape is the identified model's shape at the goal wrench, with the wire's weight
+  // (the demo keeps the world's default base pose, so gravity in the base frame is known).
+  const int m = static_cast<int>(std::max<std::size_t>(2, g.true_shape.size()));
+  const geometry::Vec3 g_base = sim::gravity_in_base(sim::WorldConfig::default_base(),
+                                                     geometry::Vec3(0.0, 0.0, -sim::kStandardGravity));
+  g.goal_shape = system::loaded_model_shape(identified_, rho_a_, g_base, a_goal, m);
   g.shape_error_mm = system::rms_mm(g.true_shape, g.goal_shape);
   g.estimate_error_mm = system::rms_mm(g.true_shape, g.estimated_shape);
   char line[256];
@@ -199,6 +206,7 @@ int Demo::run() {
     const auto& w = sys_.write_config(cfg);
     rec_.c_true = {w.c.x(), w.c.y(), w.c.z()};
     rec_.L_true = w.L;
+    rho_a_ = w.rho_a;
     sys_.connect([this](const wire_msgs::msg::WireState& s) {
       const double t = sys_.elapsed();
       std::lock_guard lock(mutex_);

@@ -45,7 +45,9 @@
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "ftwire/sim/world.hpp"
 #include "system/experiments.hpp"
 #include "system/shape_error.hpp"
 #include "system/stats.hpp"
@@ -192,7 +194,11 @@ void ControlExperiment::run_condition(bool noise, const std::vector<Pair>& pairs
         if (const auto tr = sys.truth()) {
           const auto truth = system::to_points(tr->points());
           t.shape_error_mm = system::rms_mm(
-              truth, system::model_shape(id.params, pairs[i].goal, static_cast<int>(truth.size())));
+              truth, system::loaded_model_shape(
+                         id.params, w.rho_a,
+                         sim::gravity_in_base(sim::WorldConfig::default_base(),
+                                              geometry::Vec3(0.0, 0.0, -sim::kStandardGravity)),
+                         pairs[i].goal, static_cast<int>(truth.size())));
           if (const auto sh = sys.shape())
             t.estimate_error_mm = system::rms_mm(truth, system::to_points(sh->points()));
         }

@@ -62,10 +62,15 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
      << "    filter: {type: butterworth2, cutoff_hz: 20, rate_hz: 100}\n"
      << "ftwire-shape:\n  points: 41\n  nominal: {c: [" << w.c.x() << ", " << w.c.y() << ", " << w.c.z()
      << "], length: " << w.L << "}\n"
+     << (c.gravity_models ? "  backend: loaded\n  line_density_kg_m: " + std::to_string(w.rho_a) + "\n" : "")
      << (c.shape_collision_detector ? "" : "  collision: {enabled: false}\n");
   if (has("ftwire-identify")) {
     os << "ftwire-identify:\n  state_file: " << dir << "/identify-state.json\n"
-       << "  estimator: {cost: " << c.identify_cost << (c.identify_round ? ", round: true}\n" : "}\n");
+       << "  estimator: {cost: " << c.identify_cost
+       << (c.gravity_models ? ", gravity: {enabled: true, line_density_kg_m: " + std::to_string(w.rho_a) +
+                                  "}, noise: {enabled: true}, max_samples: 20"
+                            : "")
+       << (c.identify_round ? ", round: true}\n" : "}\n");
   }
   os << "ftwire-arm: " << c.arm_section << "\n";
   if (has("ftwire-plan")) os << "ftwire-plan: " << c.plan_section << "\n";

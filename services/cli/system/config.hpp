@@ -28,7 +28,12 @@ struct SystemConfig {
   /// ftwire-arm). The experiments switch it off: the simulator reports true contacts itself, and
   /// the arm noise's 10 mm jumps trip the detector (measured: false stops in both experiments).
   bool shape_collision_detector = true;
-  std::string identify_cost = "differential";
+  std::string identify_cost = "absolute";
+  /// Gravity-aware models: ftwire-identify fits the loaded rod (line density from the wire,
+  /// gravity from the base gripper's orientation) with noise-weighted residuals, and ftwire-shape
+  /// uses the loaded backend. Measured (identification_study): ≤ 2.4 % on the four Nitinol
+  /// presets after 10 samples, against 3–16 % for the gravity-free absolute cost.
+  bool gravity_models = true;
   bool identify_round = false;
   /// `ftwire-arm:` section as a YAML flow mapping.
   std::string arm_section = "{samples: 10, tolerance: 0.05}";

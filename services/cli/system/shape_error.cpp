@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ftwire/rod/forward.hpp"
+#include "ftwire/sim/loaded_rod.hpp"
 
 namespace ftwire::cli::system {
 
@@ -26,6 +27,26 @@ std::vector<Point3> model_shape(const rod::WireParams& p, const geometry::Vec6& 
   if (!f.ok) return out;
   out.reserve(f.points.size());
   for (const auto& q : f.points) out.push_back({q.x(), q.y(), q.z()});
+  return out;
+}
+
+std::vector<Point3> loaded_model_shape(const rod::WireParams& p, double rho_a, const geometry::Vec3& g_base,
+                                       const geometry::Vec6& a, int points) {
+  sim::Wire w;
+  w.c = p.c;
+  w.L = p.L;
+  w.rho_a = rho_a;
+  w.u_rest = p.u_rest;
+  w.radius = p.radius;
+  sim::RodOptions o;
+  o.points = std::max(2, points);
+  o.jacobian = false;
+  o.stability = false;
+  const sim::RodResult r = sim::integrate_rod(w, g_base, a, o);
+  std::vector<Point3> out;
+  if (!r.ok) return out;
+  out.reserve(r.points.size());
+  for (const auto& q : r.points) out.push_back({q.x(), q.y(), q.z()});
   return out;
 }
 
