@@ -43,6 +43,7 @@ std::optional<std::string> TaskController::start(const TaskSpec& task, const Pos
   task_ = task;
   steps_ = 0;
   waypoint_ = 0;
+  commanded_ = b0;
   initial_error_ = rod::distance(model_, task.final_goal(), a0);
   waypoint_initial_error_ =
       task.mode == Mode::kTrack ? rod::distance(model_, task.path.front(), a0) : initial_error_;
@@ -123,7 +124,7 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
   }
   d.twist = s.twist;
   d.scale = s.scale;
-  d.target = next_pose(b, s.twist);
+  d.target = next_pose(commanded_, s.twist);
   Verdict v = check_workspace(effective_.workspace, d.target);
   if (v.ok() && effective_.check_stability) v = check_predicted_stability(model_, s, effective_.prediction);
   if (!v.ok()) {
@@ -135,6 +136,7 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
   ++steps_;
   d.step = steps_;
   d.action = Action::kMove;
+  commanded_ = d.target;
   last_ = d;
   return d;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "ftwire/geometry/se3.hpp"
 
@@ -17,12 +19,47 @@ std::optional<std::string> ArmConfig::validate() const {
       (workspace_min.array() >= workspace_max.array()).any())
     return std::string("arm: workspace_min must be below workspace_max on every axis");
   if (!(max_reach > 0.0 && max_reach <= 1.0)) return std::string("arm: max_reach must be in (0, 1]");
+  if (!(noise_correlation_m > 0.0) || !(noise_correlation_rad > 0.0) || !std::isfinite(noise_correlation_m) ||
+      !std::isfinite(noise_correlation_rad))
+    return std::string("arm: noise_correlation_m and noise_correlation_rad must be finite and > 0");
   return std::nullopt;
 }
 
 Arm::Arm(const ArmConfig& config, const Pose& b0, const Pose& base_in_world, double L, std::uint64_t seed)
     : config_(config), base_in_world_(base_in_world), L_(L), rng_(seed, 0xa23ULL) {
   state_.b = state_.target = state_.goal = start_ = b0;
+  if (config_.noise_model == ArmNoiseModel::kPoseField) {
+    constexpr int kFeatures = 64;
+    Rng field_rng(seed, 0xf1e1dULL);  // own stream: the per-command stream stays as it was
+    for (int j = 0; j < 6; ++j) {
+      field_omega_[static_cast<std::size_t>(j)].resize(kFeatures, 6);
+      field_phase_[static_cast<std::size_t>(j)].resize(kFeatures);
+      for (int k = 0; k < kFeatures; ++k) {
+        for (int i = 0; i < 6; ++i) field_omega_[static_cast<std::size_t>(j)](k, i) = field_rng.normal();
+        field_phase_[static_cast<std::size_t>(j)](k) = 2.0 * std::numbers::pi * field_rng.uniform();
+      }
+    }
+  }
+}
+
+std::pair<Vec3, Vec3> Arm::field_error(const Pose& b) const {
+  Eigen::Matrix<double, 6, 1> x;
+  x.head<3>() = b.translation() / config_.noise_correlation_m;
+  x.tail<3>() = geometry::log_so3(b.linear()) / config_.noise_correlation_rad;
+  Vec3 dp = Vec3::Zero(), dr = Vec3::Zero();
+  if (config_.noise_model != ArmNoiseModel::kPoseField) return {dp, dr};
+  for (int j = 0; j < 6; ++j) {
+    const auto& W = field_omega_[static_cast<std::size_t>(j)];
+    const double K = static_cast<double>(W.rows());
+    const double sum = ((W * x).array() + field_phase_[static_cast<std::size_t>(j)].array()).cos().sum();
+    const double e = std::sqrt(2.0 / K) * sum;
+    if (j < 3) {
+      dp(j) = config_.position_noise_std * e;
+    } else {
+      dr(j - 3) = config_.rotation_noise_std * e;
+    }
+  }
+  return {dp, dr};
 }
 
 std::optional<std::string> Arm::check(const Pose& b) const {
@@ -59,8 +96,12 @@ CommandResult Arm::command(const Pose& b_target) {
   // Positioning noise in the world frame.
   const Pose target_w = base_in_world_ * b_target;
   Vec3 dp, dr;
-  for (int i = 0; i < 3; ++i) dp(i) = rng_.normal(0.0, config_.position_noise_std);
-  for (int i = 0; i < 3; ++i) dr(i) = rng_.normal(0.0, config_.rotation_noise_std);
+  if (config_.noise_model == ArmNoiseModel::kPoseField) {
+    std::tie(dp, dr) = field_error(b_target);
+  } else {
+    for (int i = 0; i < 3; ++i) dp(i) = rng_.normal(0.0, config_.position_noise_std);
+    for (int i = 0; i < 3; ++i) dr(i) = rng_.normal(0.0, config_.rotation_noise_std);
+  }
   Pose goal_w = target_w;
   goal_w.translation() += dp;
   goal_w.linear() = geometry::exp_so3(dr) * target_w.linear();

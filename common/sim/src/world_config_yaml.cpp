@@ -201,7 +201,8 @@ WorldConfig parse(const YAML::Node& root, const Reader& rd) {
   if (const auto n = root["arm"]) {
     rd.keys(n, "arm",
             {"max_linear_speed", "max_angular_speed", "position_noise_std", "rotation_noise_std_deg",
-             "workspace_min", "workspace_max", "max_reach"});
+             "workspace_min", "workspace_max", "max_reach", "noise_model", "noise_correlation_m",
+             "noise_correlation_deg"});
     auto& a = c.arm;
     if (n["max_linear_speed"]) a.max_linear_speed = rd.number(n["max_linear_speed"], "arm.max_linear_speed");
     if (n["max_angular_speed"])
@@ -214,6 +215,21 @@ WorldConfig parse(const YAML::Node& root, const Reader& rd) {
     if (n["workspace_min"]) a.workspace_min = rd.vec(n["workspace_min"], "arm.workspace_min", 3);
     if (n["workspace_max"]) a.workspace_max = rd.vec(n["workspace_max"], "arm.workspace_max", 3);
     if (n["max_reach"]) a.max_reach = rd.number(n["max_reach"], "arm.max_reach");
+    if (n["noise_model"]) {
+      const std::string m = rd.text(n["noise_model"], "arm.noise_model");
+      if (m == "per_command") {
+        a.noise_model = ArmNoiseModel::kPerCommand;
+      } else if (m == "pose_field") {
+        a.noise_model = ArmNoiseModel::kPoseField;
+      } else {
+        rd.fail_plain("arm.noise_model: must be per_command or pose_field (got '" + m + "')");
+      }
+    }
+    if (n["noise_correlation_m"])
+      a.noise_correlation_m = rd.number(n["noise_correlation_m"], "arm.noise_correlation_m");
+    if (n["noise_correlation_deg"])
+      a.noise_correlation_rad =
+          rd.number(n["noise_correlation_deg"], "arm.noise_correlation_deg") * std::numbers::pi / 180;
     if (auto e = a.validate()) rd.fail_plain(*e);
   }
   if (const auto n = root["contact"]) {

@@ -68,6 +68,9 @@ struct ControlOptions {
   std::string preset = "nitinol-3mm-820";
   int domain = -1;
   std::string noise = "both";  ///< both | on | off
+  /// Simulator arm noise model: per_command (a fresh draw per command, the default) or
+  /// pose_field (repeatable, smooth in the pose, as a real arm's calibration error).
+  std::string noise_model = "per_command";
   bool no_gate = false;
   double max_closed_noise_mm = 6.0;  ///< target: closed loop with noise, mean shape error
   double min_ratio = 1.8;            ///< target: open / closed with noise, mean shape error
@@ -153,6 +156,7 @@ void ControlExperiment::run_condition(bool noise, const std::vector<Pair>& pairs
     cfg.sim_speed = opt_.speed;
     cfg.arm_position_noise = noise ? 0.010 : 0.0;
     cfg.arm_rotation_noise_deg = noise ? 3.0 : 0.0;
+    cfg.arm_noise_model = opt_.noise_model;
     cfg.shape_collision_detector = false;
     char arm[160];
     std::snprintf(arm, sizeof arm, "{samples: %d, tolerance: %g, gain: %g, max_steps: %d}", opt_.samples,
@@ -349,6 +353,8 @@ FTWIRE_EXPERIMENT("control", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--domain", o->domain, "DDS domain id (default: the first free one from 180 + seed % 50)")
       ->check(CLI::Range(0, 232));
   app.add_option("--noise", o->noise, "arm noise conditions")->check(CLI::IsMember({"both", "on", "off"}));
+  app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
+      ->check(CLI::IsMember({"pose_field", "per_command"}));
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every condition ran (targets not checked)");
   app.add_option("--max-closed-noise-mm", o->max_closed_noise_mm,
                  "target: closed loop with noise, mean (mm)");

@@ -68,6 +68,8 @@ struct PlanExpOptions {
   double speed = 1.0;
   std::string modes = "both";  ///< both | closed | open
   bool noise = true;           ///< arm noise N(0, 10 mm), N(0, 3°)
+  /// Simulator arm noise model: per_command (default) or pose_field (repeatable, smooth in the pose).
+  std::string noise_model = "per_command";
   /// Closed loop: advance to the next waypoint within this (normalised A metric). Measured on
   /// seed 1: with ftwire-arm's default 0.1 and arm noise, tracking never left the first waypoint
   /// (one noise draw moves the 2 mm wire by 1–2 normalised units); with 1.0 the wire cut the
@@ -127,6 +129,7 @@ void PlanExperiment::run_trial(PlanTrial& t) {
     cfg.initial_b = system::pose_yaml(b_start_);
     cfg.arm_position_noise = opt_.noise ? 0.010 : 0.0;
     cfg.arm_rotation_noise_deg = opt_.noise ? 3.0 : 0.0;
+    cfg.arm_noise_model = opt_.noise_model;
     cfg.shape_collision_detector = false;
     cfg.services = {"ftwire-sim", "ftwire-sensing", "ftwire-shape", "ftwire-arm", "ftwire-plan"};
     const std::string c = vec_yaml(w.c);
@@ -355,6 +358,8 @@ FTWIRE_EXPERIMENT("plan", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--scene", o->scene, "scene file with a problem: section")->check(CLI::ExistingFile);
   app.add_option("--waypoints", o->waypoints, "waypoints of the plan")->check(CLI::Range(2, 1000));
   app.add_option("--time-limit", o->time_limit, "planning time limit, s")->check(CLI::Range(0.1, 600.0));
+  app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
+      ->check(CLI::IsMember({"pose_field", "per_command"}));
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every trial ran (target not checked)");
   app.add_option("--min-success", o->min_success, "target: closed-loop success rate")
       ->check(CLI::Range(0.0, 1.0));

@@ -53,7 +53,8 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
                       : "    sensor: {cross_talk: [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],"
                         "[0,0,0,0,1,0],[0,0,0,0,0,1]], quadratic: [0, 0, 0, 0, 0, 0]}\n")
      << "    arm: {max_linear_speed: 0.15, max_angular_speed: 1.0, position_noise_std: "
-     << c.arm_position_noise << ", rotation_noise_std_deg: " << c.arm_rotation_noise_deg << "}\n"
+     << c.arm_position_noise << ", rotation_noise_std_deg: " << c.arm_rotation_noise_deg
+     << ", noise_model: " << c.arm_noise_model << "}\n"
      << "ftwire-sensing:\n  driver: sim\n  pipeline:\n"
      << "    frame: {preset: reference_hardware}\n"
      << "    gravity: {mass_kg: 0.35, cog_m: [0, 0, 0.06]}\n"

@@ -24,6 +24,10 @@ struct SystemConfig {
   bool raw_sensor = false;              ///< keep the sensor's cross-talk and non-linearity
   double arm_position_noise = 0.0;      ///< m per world axis per command (reference: 0.010)
   double arm_rotation_noise_deg = 0.0;  ///< degrees per world axis per command (reference: 3)
+  /// The simulator's arm noise model (sim::ArmNoiseModel): `per_command` (a fresh draw for every
+  /// command) or `pose_field` (a repeatable, smooth function of the commanded pose, like a real
+  /// arm's calibration error; correlation 0.1 m / 30°).
+  std::string arm_noise_model = "per_command";
   /// ftwire-shape's collision detector (unexplained wrench jumps → COLLISION events, which stop
   /// ftwire-arm). The experiments switch it off: the simulator reports true contacts itself, and
   /// the arm noise's 10 mm jumps trip the detector (measured: false stops in both experiments).

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/sim/arm.hpp"
 #include "ftwire/sim/mocap.hpp"
+#include "ftwire/sim/rng.hpp"
 
 namespace ftwire::sim {
 namespace {
@@ -130,6 +132,58 @@ TEST(Arm, PositioningNoiseMatchesTheConfig) {
   Pose t2 = target;
   t2.translation() = Vec3(0.3, 0.1, 0.0);
   EXPECT_TRUE(exact.command(t2).goal.isApprox(t2, 1e-15));
+}
+
+/// World-frame displacement (dp, dr) of the goal the arm drives to from the target.
+std::pair<Vec3, Vec3> goal_error(Arm& arm, const Pose& base, const Pose& target) {
+  const CommandResult r = arm.command(target);
+  EXPECT_TRUE(r.accepted) << r.reason;
+  const Pose gw = base * r.goal, tw = base * target;
+  return {gw.translation() - tw.translation(), geometry::log_so3(gw.linear() * tw.linear().transpose())};
+}
+
+TEST(Arm, PoseFieldNoiseIsRepeatableSmoothAndHasTheConfiguredSpread) {
+  ArmConfig cfg;  // 10 mm, 3°
+  cfg.noise_model = ArmNoiseModel::kPoseField;
+  Pose base = Pose::Identity();
+  base.translation() = Vec3(0, 0, 1);
+  Pose target = Pose::Identity();
+  target.translation() = Vec3(0.4, 0.1, 0.0);
+  Arm arm(cfg, target, base, 0.82, 9);
+  // Repeatable: the same pose gets the same error, unlike per_command.
+  const auto e1 = goal_error(arm, base, target);
+  const auto e2 = goal_error(arm, base, target);
+  EXPECT_LT((e1.first - e2.first).norm(), 1e-12);
+  EXPECT_LT((e1.second - e2.second).norm(), 1e-12);
+  // Smooth: 1 mm away (ℓ_p = 0.1 m) the error changes by ≈ σ·|δx|/ℓ ≈ 0.1 mm per axis, ≪ σ.
+  Pose near = target;
+  near.translation() += Vec3(0.001, 0.0, 0.0);
+  const auto e3 = goal_error(arm, base, near);
+  EXPECT_LT((e3.first - e1.first).norm(), 0.01 * 0.010 * std::sqrt(3.0) * 5);
+  // Spread over poses far apart (≫ ℓ): RMS per component ≈ σ (64 features: within 25 %), mean ≈ 0.
+  Vec3 sp = Vec3::Zero(), sr = Vec3::Zero(), mp = Vec3::Zero();
+  const int n = 2000;
+  Rng rng(5, 1);
+  for (int k = 0; k < n; ++k) {
+    Pose t = Pose::Identity();
+    t.translation() = Vec3(0.2 + 0.4 * rng.uniform(), -0.3 + 0.6 * rng.uniform(), -0.3 + 0.6 * rng.uniform());
+    t.linear() = geometry::exp_so3(Vec3(rng.normal(0, 0.8), rng.normal(0, 0.8), rng.normal(0, 0.8)));
+    const auto e = goal_error(arm, base, t);
+    mp += e.first;
+    sp += e.first.cwiseAbs2();
+    sr += e.second.cwiseAbs2();
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::sqrt(sp(i) / n), 0.010, 0.010 * 0.25) << "axis " << i;
+    EXPECT_NEAR(std::sqrt(sr(i) / n), cfg.rotation_noise_std, cfg.rotation_noise_std * 0.25) << "axis " << i;
+    EXPECT_NEAR(mp(i) / n, 0.0, 0.3 * 0.010);
+  }
+  // per_command: the same pose twice gets two different errors.
+  Arm fresh(ArmConfig{}, target, base, 0.82, 9);
+  EXPECT_GT((goal_error(fresh, base, target).first - goal_error(fresh, base, target).first).norm(), 1e-6);
+  // Bad correlation lengths are refused.
+  cfg.noise_correlation_m = 0.0;
+  EXPECT_TRUE(cfg.validate().has_value());
 }
 
 TEST(Arm, WorkspaceAndReachAreRefusedWithAReason) {

@@ -49,8 +49,12 @@ class TaskController {
   /// Starts a task from pose b0 (base wire frame) and averaged wire state a0. Returns one line
   /// if the task, the configuration or the model is invalid (then no task is active).
   [[nodiscard]] std::optional<std::string> start(const TaskSpec& task, const Pose& b0, const Vec6& a0);
-  /// Next decision from the current pose b_i and averaged feedback ã_i. After a terminal
-  /// decision the task is over (active() false) and update() repeats that decision.
+  /// Next decision from the measured pose b (base wire frame; checked, not integrated) and the
+  /// averaged feedback ã_i. Closed loop: b_{i+1} = b_i·exp(δb_i) runs on the sequence of
+  /// COMMANDED poses, b_0 the measured start pose — the arm's positioning error is then corrected
+  /// by the feedback (integral action on the wire state) instead of being added again at every
+  /// step, as integrating on the measured pose would (a random walk of the arm's errors). After a
+  /// terminal decision the task is over (active() false) and update() repeats that decision.
   Decision update(const Pose& b, const Vec6& a_avg);
 
   [[nodiscard]] bool active() const { return active_; }
@@ -73,6 +77,7 @@ class TaskController {
   bool active_ = false;
   int steps_ = 0;
   std::size_t waypoint_ = 0;
+  Pose commanded_ = Pose::Identity();  ///< last commanded pose b_i (base wire frame)
   double initial_error_ = 0.0;
   double waypoint_initial_error_ = 0.0;
   OpenLoopPlan open_loop_;
