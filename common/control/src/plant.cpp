@@ -26,13 +26,13 @@ PlantMove ExactModelPlant::move_to(const Pose& target) {
     m.error = "target pose is not finite";
     return m;
   }
-  Pose executed = target;
+  Pose executed = target * geometry::exp_se3(noise_.bias);
   if (noise_.translation_sigma > 0.0 || noise_.rotation_sigma > 0.0) {
     std::normal_distribution<double> n01(0.0, 1.0);
     Vec6 xi;
     for (int i = 0; i < 3; ++i) xi(i) = noise_.rotation_sigma * n01(rng_);
     for (int i = 3; i < 6; ++i) xi(i) = noise_.translation_sigma * n01(rng_);
-    executed = target * geometry::exp_se3(xi);
+    executed = executed * geometry::exp_se3(xi);
   }
   // The arm moves continuously: follow the equilibrium along the geodesic b → executed, in
   // 1, 2, 4, … 64 sub-steps until every shot converges (quasi-static continuation).

@@ -165,6 +165,30 @@ TEST(TaskController, StepLimitsAreHonouredExactlyAndTheCommandIsBTimesExpOfTheTw
   EXPECT_GT(limited, 3) << "the test must exercise the limits";
 }
 
+TEST(TaskController, FeedbackCancelsAConstantArmPositioningError) {
+  // The arm lands every command 5 mm and 1.5° off (a calibration error). Integrating the law on
+  // the commanded poses, the feedback absorbs the offset: the goal is reached and the last
+  // command differs from where the gripper is by exactly that error. (Integrating on the measured
+  // pose instead would add the offset again at every step and settle ≈ J⁻¹·bias/K away.)
+  const auto pairs = stable_pairs(3, 77);
+  ASSERT_EQ(pairs.size(), 3u);
+  ArmNoise bias;
+  bias.bias << 0.026, 0.0, 0.0, 0.005, 0.0, 0.0;  // 1.5° about x, 5 mm along x (body)
+  const ControllerConfig cfg;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    ExactModelPlant plant(kWire, pairs[k].start, bias);
+    TaskController ctl(kWire, cfg);
+    TaskSpec task;
+    task.goal = pairs[k].goal;
+    const TaskOutcome out = run_task(ctl, plant, task);
+    ASSERT_TRUE(out.succeeded()) << "pair " << k << ": " << out.detail << " after " << out.steps << " steps";
+    EXPECT_LT(rod::distance(kWire, plant.wire_state(), pairs[k].goal), cfg.tolerance) << k;
+    ASSERT_GE(out.decisions.size(), 2u);
+    const Pose last_command = out.decisions[out.decisions.size() - 2].target;
+    EXPECT_LT((geometry::log_se3(last_command.inverse() * plant.pose()) - bias.bias).norm(), 1e-9) << k;
+  }
+}
+
 TEST(TaskController, PathTrackingVisitsTheWaypointsInOrder) {
   // A bent path: start → via → goal, every leg stable, 5 waypoints per leg.
   const Vec6 start = from_hat(0.2, 1.0, -0.5, 1.0, 3.0, -2.0);

@@ -26,11 +26,14 @@ class Plant {
   virtual PlantMove move_to(const Pose& target) = 0;
 };
 
-/// Positioning noise of the arm: the executed pose is target·exp((ω, v)), ω ~ N(0, σ_r² I),
+/// Positioning noise of the arm: the executed pose is target·exp(bias)·exp((ω, v)), ω ~ N(0, σ_r² I),
 /// v ~ N(0, σ_t² I) (the reference experiments: σ_t = 10 mm, σ_r = 3°).
 struct ArmNoise {
   double translation_sigma = 0.0;  ///< m
   double rotation_sigma = 0.0;     ///< rad
+  /// Constant positioning error (ω rad, v m; body twist): executed = target·exp(bias)·exp(noise),
+  /// e.g. a calibration error between the two arms, the same on every command.
+  Vec6 bias = Vec6::Zero();
   std::uint64_t seed = 1;
 };
 
