@@ -1,9 +1,10 @@
 #include "system/shape_error.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
+#include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/rod/forward.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 
 namespace ftwire::cli::system {
 
@@ -32,21 +33,21 @@ std::vector<Point3> model_shape(const rod::WireParams& p, const geometry::Vec6& 
 
 std::vector<Point3> loaded_model_shape(const rod::WireParams& p, double rho_a, const geometry::Vec3& g_base,
                                        const geometry::Vec6& a, int points) {
-  sim::Wire w;
-  w.c = p.c;
-  w.L = p.L;
-  w.rho_a = rho_a;
-  w.u_rest = p.u_rest;
-  w.radius = p.radius;
-  sim::RodOptions o;
+  estimation::ShapeOptions o;
   o.points = std::max(2, points);
-  o.jacobian = false;
   o.stability = false;
-  const sim::RodResult r = sim::integrate_rod(w, g_base, a, o);
+  o.line_density_kg_m = rho_a;
+  o.gravity_base = g_base;
   std::vector<Point3> out;
-  if (!r.ok) return out;
-  out.reserve(r.points.size());
-  for (const auto& q : r.points) out.push_back({q.x(), q.y(), q.z()});
+  try {
+    estimation::LoadedBackend backend(p, o);
+    const estimation::ShapeEstimate e = backend.estimate(a);
+    if (!e.ok) return out;
+    out.reserve(e.points.size());
+    for (const auto& q : e.points) out.push_back({q.x(), q.y(), q.z()});
+  } catch (const std::invalid_argument&) {
+    out.clear();  // invalid parameters: no shape (documented: empty)
+  }
   return out;
 }
 

@@ -28,7 +28,7 @@ std::vector<Point3> to_points(const Seq& seq) {
 /// `points` ≥ 2 points at t_k = k·L/(points − 1), base wire frame, m; empty if the model fails.
 std::vector<Point3> model_shape(const rod::WireParams& p, const geometry::Vec6& a, int points);
 
-/// Centreline of the gravity-loaded model (sim::integrate_rod): parameters p, line density
+/// Centreline of the gravity-loaded model (estimation::LoadedBackend): parameters p, line density
 /// rho_a (kg/m), gravity g_base (m/s², base wire frame), wire state a (N·m, N); same points as
 /// above; empty if the model fails.
 std::vector<Point3> loaded_model_shape(const rod::WireParams& p, double rho_a, const geometry::Vec3& g_base,
