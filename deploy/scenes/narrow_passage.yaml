@@ -16,14 +16,15 @@ problem:
   # Wrenches in normalised coordinates a_hat = (tau L/c2, f L^2/c2) (rod/metric.hpp).
   # start: pure bending moment tau3 = 2.5 c2/L = 0.1677 N m: a planar arc of radius 0.328 m
   #   curling to +y, entirely before the posts (x <= 0.328 m).
-  # goal: tau3 = 0.15 c2/L = 0.01006 N m: a nearly straight arc (radius 5.5 m) crossing x = 0.35 m
-  #   at y = 11 mm, i.e. through the gap, the tip beyond the posts.
-  # The straight line in A between them is a family of planar arcs whose curvature decreases
-  # from 3.05 to 0.18 1/m: the arcs with curvature ~0.5..2.4 1/m cross x = 0.35 m at
-  # y in [0.025, 0.125] m, through post_left, so it collides; a valid path must lift the wire out
-  # of the plane (over the 0.15 m-high post) or otherwise thread it into the gap.
+  # goal: pure bending moment tau2 = -1.0 c2/L: a planar arc in the x-z plane (y = 0, the middle
+  #   of the gap) of curvature 1.22 1/m bending up, z = 75 mm at x = 0.35 m (the posts reach
+  #   z = 150 mm), the tip beyond the posts. Its chord, 0.786 m, is within the arm's reach
+  #   (0.98 L = 0.804 m); a straighter goal would be out of reach and near the singular set.
+  # The straight line in A between them tilts the bending plane from x-y to x-z; its arcs with
+  # |tau2| < ~0.6 cross x = 0.35 m at y > 0.025 m, through post_left, so it collides; a valid
+  # path must lift the wire out of the plane before it reaches the posts.
   start_hat: [0.0, 0.0, 2.5, 0.0, 0.0, 0.0]
-  goal_hat: [0.0, 0.0, 0.15, 0.0, 0.0, 0.0]
+  goal_hat: [0.0, -1.0, 0.0, 0.0, 0.0, 0.0]
   margin: 0.005
-  # Second gripper's wire-frame origin must stay within 1 m of the base point.
-  workspace: {type: sphere, centre: [0.0, 0.0, 0.0], radius: 1.0}
+  # Second gripper's wire-frame origin within the arm's reach of the base point: 0.98 L.
+  workspace: {type: sphere, centre: [0.0, 0.0, 0.0], radius: 0.8036}

@@ -22,7 +22,8 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "linear_speed",
                 "angular_speed",
                 "wire_c",
-                "wire_length"});
+                "wire_length",
+                "require_converged_params"});
   ArmConfig c;
   auto& k = c.controller;
   k.gain = s.number("gain", k.gain, 1e-6, 1.999);
@@ -61,6 +62,7 @@ ArmConfig read_arm_config(const config::Config& s) {
   c.wire.c = Eigen::Vector3d(wc[0], wc[1], wc[2]);
   c.wire.L = s.number("wire_length", c.wire.L, 1e-3, 100.0);
   if (auto e = c.wire.validate()) throw s.error("wire_c", *e);
+  c.require_converged_params = s.get<bool>("require_converged_params", c.require_converged_params);
   if (auto e = k.validate()) throw s.error("gain", *e);
   return c;
 }

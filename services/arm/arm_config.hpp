@@ -15,6 +15,9 @@ struct ArmConfig {
   double linear_speed = 0.0;             ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
   double angular_speed = 0.0;            ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
   rod::WireParams wire;                  ///< model η until a WireParams sample arrives (latched topic)
+  /// Adopt only WireParams flagged converged: an unconverged estimate (few samples, a parameter
+  /// at its bound, two updates that disagree) would drive the arm with a wrong model.
+  bool require_converged_params = true;
 };
 
 /// Reads and checks the section; throws config::ConfigError naming the key and the file.

@@ -156,6 +156,13 @@ void ArmService::on_arm_state(const wire_msgs::msg::ArmState& m) {
     const std::int64_t now = steady_ns();
     last_arm_ns_ = now;
     gate_.arm_state(m.moving(), m.last_command_id(), now);
+    // A refused command (out of reach, outside the arm's workspace) ends the task: the controller
+    // must not go on integrating commands that the arm does not execute.
+    if (task_active_ && !event_ && last_sent_id_ && m.last_command_id() == *last_sent_id_ &&
+        *last_sent_id_ >= task_first_command_id_ && m.status().rfind("refused", 0) == 0) {
+      event_ = Verdict{StopReason::kDriver,
+                       "the arm " + m.status() + " (command " + std::to_string(m.last_command_id()) + ")"};
+    }
   }
   cv_.notify_all();
 }
@@ -166,6 +173,10 @@ void ArmService::on_params(const wire_msgs::msg::WireParams& m) {
   p.L = m.length();
   if (auto e = p.validate()) {
     spdlog::warn("ftwire-arm: ignoring invalid WireParams ({}): {}", m.method(), *e);
+    return;
+  }
+  if (cfg_.require_converged_params && !m.converged()) {
+    spdlog::info("ftwire-arm: WireParams not converged ({}), model kept", m.method());
     return;
   }
   std::lock_guard lock(mutex_);
@@ -272,6 +283,8 @@ void ArmService::run_task(const Request& r) {
     gate_.begin(now);
     if (last_sent_id_) gate_.command_sent(*last_sent_id_, now);  // settle on our last command first
     event_.reset();
+    task_first_command_id_ =
+        last_sent_id_ ? *last_sent_id_ + 1 : 0;  // a refusal before the task is not its own
     task_active_ = true;
     model = params_;
     fb = wait_feedback(lock, r);

@@ -66,7 +66,8 @@ class ArmService : public service::Service {
   std::optional<Request> pending_;       ///< newest task request not yet started
   std::optional<Request> stop_request_;  ///< a STOP not yet handled
   bool task_active_ = false;
-  std::optional<control::Verdict> event_;  ///< collision/snap during the active task
+  std::optional<control::Verdict> event_;    ///< collision/snap/refused command during the active task
+  std::uint64_t task_first_command_id_ = 0;  ///< id of the active task's first command
   control::FeedbackGate gate_{1, 0.5};
   rod::WireParams params_;
   std::optional<std::int64_t> last_arm_ns_;

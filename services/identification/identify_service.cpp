@@ -270,6 +270,10 @@ void IdentifyService::on_state(const wire_msgs::msg::WireState& m) {
     rejected_nonfinite_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
+  if (held_.load()) {
+    held_states_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   const std::int64_t now = steady_ns();
   const auto window_ns = static_cast<std::int64_t>(sampling_.window_s * 1e9);
   std::optional<id::Sample> sample;
@@ -331,7 +335,19 @@ void IdentifyService::on_command(const wire_msgs::msg::ServiceCommand& c) {
     reply(cmd, true, status_json());
     return;
   }
-  reply(cmd, false, "unknown verb '" + cmd.verb + "' (expected: reset, status)");
+  if (cmd.verb == "hold" || cmd.verb == "resume") {
+    const bool hold = cmd.verb == "hold";
+    held_.store(hold);
+    {
+      // The rest period in progress is not sampled after a resume: it may have begun while held.
+      std::lock_guard lock(sample_mutex_);
+      rest_sampled_ = true;
+      window_.clear();
+    }
+    reply(cmd, true, hold ? "sampling held; the estimate stays latched" : "sampling resumed");
+    return;
+  }
+  reply(cmd, false, "unknown verb '" + cmd.verb + "' (expected: reset, status, hold, resume)");
 }
 
 void IdentifyService::reply(const Command& c, bool ok, const std::string& message) {
@@ -508,6 +524,8 @@ std::string IdentifyService::status_json() const {
   j["rejected_nonfinite"] = rejected_nonfinite_.load();
   j["rejected_samples"] = rejected_samples_.load();
   j["samples_taken"] = samples_taken_.load();
+  j["held"] = held_.load();
+  j["held_states"] = held_states_.load();
   j["published"] = published_.load();
   j["state_file"] = state_file_.string();
   return j.dump();

@@ -139,6 +139,10 @@ class IdentifyService final : public service::Service {
   std::atomic<std::uint64_t> rejected_samples_{0};
   std::atomic<std::uint64_t> samples_taken_{0};
   std::atomic<std::uint64_t> published_{0};
+  /// `hold`: no new samples (the estimate stays latched) until `resume`; e.g. while a task runs
+  /// on the identified model, so that samples taken during it cannot change the model mid-task.
+  std::atomic<bool> held_{false};
+  std::atomic<std::uint64_t> held_states_{0};
 };
 
 }  // namespace ftwire::services

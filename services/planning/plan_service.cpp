@@ -16,7 +16,7 @@ namespace ftwire::planning_service {
 PlanServiceConfig parse_config(const config::Config& s) {
   s.allow_only({"max_concurrent", "queue_size", "wire_c", "wire_length", "wire_radius", "model_points",
                 "scene_file", "planner", "time_limit", "refine_time", "margin", "motion_resolution",
-                "workspace_radius", "seed"});
+                "workspace_radius", "seed", "model", "line_density_kg_m", "gravity_base"});
   PlanServiceConfig c;
   c.max_concurrent = static_cast<int>(s.number("max_concurrent", c.max_concurrent, 1, 16));
   c.queue_size = static_cast<int>(s.number("queue_size", c.queue_size, 0, 1000));
@@ -26,6 +26,14 @@ PlanServiceConfig parse_config(const config::Config& s) {
   c.wire.radius = s.number("wire_radius", c.wire.radius, 1e-5, 0.1);
   if (auto e = c.wire.validate()) throw s.error("wire_c", *e);
   c.model_points = static_cast<int>(s.number("model_points", c.model_points, 10, 1000));
+  c.model = s.get<std::string>("model", c.model);
+  if (c.model != "rod" && c.model != "loaded")
+    throw s.error("model", "must be 'rod' or 'loaded' (got '" + c.model + "')");
+  c.line_density_kg_m = s.number("line_density_kg_m", c.line_density_kg_m, 0.0, 100.0);
+  const auto g = s.numbers("gravity_base", 3, {c.gravity_base.x(), c.gravity_base.y(), c.gravity_base.z()});
+  c.gravity_base = geometry::Vec3(g[0], g[1], g[2]);
+  if (c.model == "loaded" && !(c.line_density_kg_m > 0.0))
+    throw s.error("line_density_kg_m", "the loaded model needs the wire's line density (kg/m, > 0)");
   c.scene_file = s.get<std::string>("scene_file", "");
   if (!c.scene_file.empty()) {
     try {
@@ -239,7 +247,11 @@ PlanService::Result PlanService::serve(const Request& req) {
   spdlog::info("ftwire-plan: request {} from {}: planner {}, {} obstacles, params {}", req.request_id(),
                req.client(), q.planner.empty() ? pc.planner : q.planner, scene->obstacles.size(),
                params_source);
-  planning::WirePlanner planner(planning::make_rod_model(params, cfg_.model_points), *scene, pc);
+  planning::WirePlanner planner(cfg_.model == "loaded"
+                                    ? planning::make_loaded_rod_model(params, cfg_.line_density_kg_m,
+                                                                      cfg_.gravity_base, cfg_.model_points)
+                                    : planning::make_rod_model(params, cfg_.model_points),
+                                *scene, pc);
   const planning::PlanResult r = planner.plan(q);
   out.planner(r.planner);
   out.planning_time(r.planning_time);

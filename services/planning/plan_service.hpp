@@ -40,7 +40,12 @@ struct PlanServiceConfig {
   int queue_size = 8;      ///< requests waiting for a worker beyond which new ones are refused
   /// Nominal wire parameters (used until WireParams arrive): c N·m², L m; radius m (always).
   rod::WireParams wire;
-  int model_points = 50;   ///< centreline points of the model (shape in each waypoint)
+  int model_points = 50;  ///< centreline points of the model (shape in each waypoint)
+  /// Wire model of the validity checker: "rod" (weightless Kirchhoff) or "loaded" (the
+  /// gravity-loaded rod, planning::make_loaded_rod_model, with the two keys below).
+  std::string model = "rod";
+  double line_density_kg_m = 0.0;                   ///< ρA of the loaded model, kg/m
+  geometry::Vec3 gravity_base{0.0, 0.0, -9.80665};  ///< g in the base wire frame, m/s²
   std::string scene_file;  ///< scene used when the request asks for the latched scene and none arrived
   planning::PlannerConfig planner;  ///< planner defaults (planner, time_limit, margin, workspace, ...)
 };

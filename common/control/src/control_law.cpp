@@ -37,6 +37,10 @@ Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_ta
   s.model_pose = fr.tip;
   const Vec6 da = a_target - a_meas;
   s.raw_twist = gain * (fr.jacobian * da);
+  if (!s.raw_twist.allFinite()) {
+    s.error = "the model's Jacobian is not finite at the measured state";
+    return s;
+  }
   s.scale = limit_scale(s.raw_twist, limits);
   if (!(s.scale > 0.0)) {
     s.error = "step limits must be > 0";

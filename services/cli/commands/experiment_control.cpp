@@ -68,9 +68,9 @@ struct ControlOptions {
   std::string preset = "nitinol-3mm-820";
   int domain = -1;
   std::string noise = "both";  ///< both | on | off
-  /// Simulator arm noise model: per_command (a fresh draw per command, the default) or
-  /// pose_field (repeatable, smooth in the pose, as a real arm's calibration error).
-  std::string noise_model = "per_command";
+  /// Simulator arm noise model: pose_field (the default: repeatable, smooth in the pose, as a
+  /// real arm's calibration error) or per_command (a fresh draw for every command).
+  std::string noise_model = "pose_field";
   bool no_gate = false;
   double max_closed_noise_mm = 6.0;  ///< target: closed loop with noise, mean shape error
   double min_ratio = 1.8;            ///< target: open / closed with noise, mean shape error
@@ -320,7 +320,7 @@ int ControlExperiment::run() {
                 {"tolerance", opt_.tolerance},
                 {"samples", opt_.samples},
                 {"max_steps", opt_.max_steps}}},
-              {"arm_noise", {{"position_m", 0.010}, {"rotation_deg", 3.0}}},
+              {"arm_noise", {{"position_m", 0.010}, {"rotation_deg", 3.0}, {"model", opt_.noise_model}}},
               {"systems", systems_},
               {"conditions", conditions},
               {"targets", {{"max_closed_noise_mm", opt_.max_closed_noise_mm}, {"min_ratio", opt_.min_ratio}}},

@@ -39,9 +39,13 @@
 
 #include "command_registry.hpp"
 #include "ftwire/dds/convert.hpp"
+#include "ftwire/planning/model.hpp"
 #include "ftwire/planning/problem.hpp"
-#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "ftwire/sim/world.hpp"
 #include "system/experiments.hpp"
 #include "system/shape_error.hpp"
 #include "system/stats.hpp"
@@ -58,25 +62,33 @@ struct PlanExpOptions {
   int trials = 20;  ///< per mode
   std::uint64_t seed = 1;
   std::string out = "out/experiment-plan";
-  std::string preset = "nitinol-2mm-820";
+  /// The 3 mm wire: 5× the force signal of the 2 mm one for the same sensor noise (the 2 mm
+  /// wire's sensed shape is off by 10 mm mean, 36 mm max, more than the passage allows).
+  std::string preset = "nitinol-3mm-820";
   int domain = -1;
   std::string scene = "deploy/scenes/narrow_passage.yaml";
   int waypoints = 15;
   double time_limit = 5.0;  ///< s, planning
+  /// m, the planner's collision margin (< 0: the scene's, 5 mm). 10 mm: the closed loop's
+  /// measured path shape error is 4–6 mm mean, up to 14 mm.
+  double margin = 0.010;
   bool no_gate = false;
   double min_success = 0.95;  ///< closed loop
   double speed = 1.0;
   std::string modes = "both";  ///< both | closed | open
   bool noise = true;           ///< arm noise N(0, 10 mm), N(0, 3°)
-  /// Simulator arm noise model: per_command (default) or pose_field (repeatable, smooth in the pose).
-  std::string noise_model = "per_command";
-  /// Closed loop: advance to the next waypoint within this (normalised A metric). Measured on
-  /// seed 1: with ftwire-arm's default 0.1 and arm noise, tracking never left the first waypoint
-  /// (one noise draw moves the 2 mm wire by 1–2 normalised units); with 1.0 the wire cut the
-  /// corner into post_left even without noise; 0.3 passes waypoints without noise.
-  double waypoint_tolerance = 0.3;
+  /// Simulator arm noise model: pose_field (default; repeatable, smooth in the pose, as a real
+  /// arm's calibration error) or per_command (a fresh draw for every command).
+  std::string noise_model = "pose_field";
+  /// Wire model of ftwire-plan: loaded (gravity-loaded rod; the 2 mm wire sags ≈ 25 mm, more
+  /// than the 5 mm margin) or rod (weightless).
+  std::string planner_model = "loaded";
+  /// Closed loop: advance to the next waypoint within this (normalised A metric). 0.15 is about
+  /// the sensed wire state's error on the 3 mm wire; 1.0 let the wire cut the corner into
+  /// post_left.
+  double waypoint_tolerance = 0.15;
   double tolerance = 0.1;  ///< closed loop: ε at the last waypoint
-  int max_steps = 400;     ///< closed loop: step budget of the whole path
+  int max_steps = 600;     ///< closed loop: step budget of the whole path
 };
 
 struct PlanTrial {
@@ -103,10 +115,20 @@ class PlanExperiment {
 
  private:
   void run_trial(PlanTrial& t);
+  /// The shape the plan promises at wire state a (the planner's model: loaded or weightless).
+  [[nodiscard]] std::vector<system::Point3> expected_shape(const Vec6& a, int points) const {
+    return opt_.planner_model == "loaded"
+               ? system::loaded_model_shape(problem_.wire, rho_a_, g_base_, a, points)
+               : system::model_shape(problem_.wire, a, points);
+  }
 
   PlanExpOptions opt_;
   planning::Problem problem_;
   geometry::Pose b_start_ = geometry::Pose::Identity();
+  Vec6 start_ = Vec6::Zero();                       ///< planned start wire state (N·m, N, base wire frame)
+  Vec6 goal_ = Vec6::Zero();                        ///< planned goal wire state
+  double rho_a_ = 0.0;                              ///< the preset's line density, kg/m
+  geometry::Vec3 g_base_ = geometry::Vec3::Zero();  ///< gravity in the base wire frame, m/s²
 };
 
 std::string vec_yaml(const geometry::Vec3& v) {
@@ -139,12 +161,21 @@ void PlanExperiment::run_trial(PlanTrial& t) {
     std::snprintf(arm, sizeof arm, "samples: 10, tolerance: %g, waypoint_tolerance: %g, max_steps: %d",
                   opt_.tolerance, opt_.waypoint_tolerance, opt_.max_steps);
     cfg.arm_section = std::string("{") + arm + ", wire_c: " + c + ", wire_length: " + L + "}";
-    char plan_cfg[256];
-    std::snprintf(
-        plan_cfg, sizeof plan_cfg,
-        "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g}",
-        c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
-        problem_.config.collision_margin);
+    char plan_cfg[512];
+    if (opt_.planner_model == "loaded") {
+      std::snprintf(
+          plan_cfg, sizeof plan_cfg,
+          "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g, "
+          "model: loaded, line_density_kg_m: %.9g, gravity_base: %s}",
+          c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
+          problem_.config.collision_margin, rho_a_, vec_yaml(g_base_).c_str());
+    } else {
+      std::snprintf(
+          plan_cfg, sizeof plan_cfg,
+          "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g}",
+          c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
+          problem_.config.collision_margin);
+    }
     cfg.plan_section = plan_cfg;
     sys.write_config(cfg);
     sys.connect();
@@ -154,9 +185,9 @@ void PlanExperiment::run_trial(PlanTrial& t) {
     sys.wait_for_arm();
 
     wire_msgs::msg::PlanRequest req;
-    req.start(dds::to_array(problem_.start));
+    req.start(dds::to_array(start_));
     req.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH);
-    req.goal_wrench(dds::to_array(problem_.goal));
+    req.goal_wrench(dds::to_array(goal_));
     req.use_latched_scene(true);
     req.time_limit(opt_.time_limit);
     req.waypoints(static_cast<unsigned>(opt_.waypoints));
@@ -186,15 +217,14 @@ void PlanExperiment::run_trial(PlanTrial& t) {
         if (const auto tr = sys.truth()) {
           const auto truth = system::to_points(tr->points());
           t.path_errors_mm.push_back(system::rms_mm(
-              truth,
-              system::model_shape(w, dds::from_array(path[passed - 1].a()), static_cast<int>(truth.size()))));
+              truth, expected_shape(dds::from_array(path[passed - 1].a()), static_cast<int>(truth.size()))));
         }
       });
       sys.sleep_checked(600ms);
       if (const auto tr = sys.truth()) {
         const auto truth = system::to_points(tr->points());
         t.goal_error_mm = system::rms_mm(
-            truth, system::model_shape(w, dds::from_array(path.back().a()), static_cast<int>(truth.size())));
+            truth, expected_shape(dds::from_array(path.back().a()), static_cast<int>(truth.size())));
         if (t.result.reached) t.path_errors_mm.push_back(t.goal_error_mm);  // the last waypoint
       }
       for (const auto& e : sys.take_events()) {
@@ -250,23 +280,55 @@ int PlanExperiment::run() {
   try {
     problem_ = planning::load_problem(opt_.scene);
     const auto truth = sim::preset(opt_.preset);
+    rho_a_ = truth.rho_a;
+    g_base_ = sim::gravity_in_base(sim::WorldConfig::default_base(),
+                                   geometry::Vec3(0.0, 0.0, -sim::kStandardGravity));
     if ((truth.c - problem_.wire.c).norm() > 1e-9 * truth.c.norm() ||
-        std::abs(truth.L - problem_.wire.L) > 1e-9)
+        std::abs(truth.L - problem_.wire.L) > 1e-9 || std::abs(truth.radius - problem_.wire.radius) > 1e-12) {
+      // The problem is posed for the preset's wire: the same normalised start and goal (the same
+      // weightless shapes when c1/c2 and L agree), the preset's stiffness, length and radius.
+      rod::WireParams w = problem_.wire;
+      w.c = truth.c;
+      w.L = truth.L;
+      w.radius = truth.radius;
+      problem_.start = rod::denormalise(w, rod::normalise(problem_.wire, problem_.start));
+      problem_.goal = rod::denormalise(w, rod::normalise(problem_.wire, problem_.goal));
+      problem_.wire = w;
       std::printf(
-          "note: the scene's problem wire differs from the preset %s (planner/controller model != truth)\n",
+          "note: the scene's wire is replaced by the preset %s (start and goal kept in normalised A)\n",
           opt_.preset.c_str());
+    }
+    if (opt_.margin >= 0.0) problem_.config.collision_margin = opt_.margin;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ftwire experiment plan: %s\n", e.what());
     return 2;
   }
-  rod::ForwardOptions fo;
-  fo.points = 2;
-  const auto f = rod::forward(problem_.wire, problem_.start, fo);
-  if (!f.ok || !f.stable) {
+  // The scene's start and goal are weightless wrenches; they fix the gripper poses b_s, b_g. The
+  // arm starts at b_s. With the loaded planner model, start and goal become the heavy wire's
+  // equilibria at b_s and b_g (gravity homotopy from the weightless solution: the same branch).
+  const auto weightless = planning::make_rod_model(problem_.wire, 2);
+  start_ = problem_.start;
+  goal_ = problem_.goal;
+  const auto fs = weightless->evaluate(problem_.start);
+  const auto fg = weightless->evaluate(problem_.goal);
+  if (!fs.ok || !fs.stable || !fg.ok) {
     std::fprintf(stderr, "ftwire experiment plan: the scene's start is not a stable configuration\n");
     return 2;
   }
-  b_start_ = f.tip;
+  b_start_ = fs.tip;
+  if (opt_.planner_model == "loaded") {
+    const sim::Wire heavy = sim::preset(opt_.preset);
+    const auto s = sim::add_gravity(heavy, g_base_, fs.tip, problem_.start);
+    const auto g = sim::add_gravity(heavy, g_base_, fg.tip, problem_.goal);
+    if (!s.converged || !s.stable || !g.converged || !g.stable) {
+      std::fprintf(stderr,
+                   "ftwire experiment plan: no stable heavy-wire equilibrium at the scene's %s pose: %s\n",
+                   !s.converged || !s.stable ? "start" : "goal", (!s.converged ? s.error : g.error).c_str());
+      return 2;
+    }
+    start_ = s.a;
+    goal_ = g.a;
+  }
   std::filesystem::create_directories(opt_.out);
   std::vector<PlanTrial> trials;
   for (int k = 0; k < opt_.trials && !system::interrupted(); ++k) {
@@ -320,20 +382,24 @@ int PlanExperiment::run() {
   const bool ran = std::all_of(trials.begin(), trials.end(), [](const auto& t) { return t.failure.empty(); });
   const bool passed = opt_.no_gate ? ran && !trials.empty() : why.empty() && !trials.empty();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  json out = {
-      {"experiment", "plan"},
-      {"scene", opt_.scene},
-      {"preset", opt_.preset},
-      {"seed", opt_.seed},
-      {"waypoints", opt_.waypoints},
-      {"arm_noise", {{"position_m", opt_.noise ? 0.010 : 0.0}, {"rotation_deg", opt_.noise ? 3.0 : 0.0}}},
-      {"tolerance", opt_.tolerance},
-      {"waypoint_tolerance", opt_.waypoint_tolerance},
-      {"conditions", conditions},
-      {"targets", {{"min_success_closed", opt_.min_success}}},
-      {"passed", passed},
-      {"failure", why},
-      {"seconds", seconds}};
+  json out = {{"experiment", "plan"},
+              {"scene", opt_.scene},
+              {"preset", opt_.preset},
+              {"seed", opt_.seed},
+              {"waypoints", opt_.waypoints},
+              {"arm_noise",
+               {{"position_m", opt_.noise ? 0.010 : 0.0},
+                {"rotation_deg", opt_.noise ? 3.0 : 0.0},
+                {"model", opt_.noise_model}}},
+              {"planner_model", opt_.planner_model},
+              {"margin_m", problem_.config.collision_margin},
+              {"tolerance", opt_.tolerance},
+              {"waypoint_tolerance", opt_.waypoint_tolerance},
+              {"conditions", conditions},
+              {"targets", {{"min_success_closed", opt_.min_success}}},
+              {"passed", passed},
+              {"failure", why},
+              {"seconds", seconds}};
   const std::string path = opt_.out + "/results.json";
   std::ofstream fo_json(path);
   fo_json << out.dump(1) << '\n';
@@ -360,6 +426,10 @@ FTWIRE_EXPERIMENT("plan", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--time-limit", o->time_limit, "planning time limit, s")->check(CLI::Range(0.1, 600.0));
   app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
       ->check(CLI::IsMember({"pose_field", "per_command"}));
+  app.add_option("--margin", o->margin, "planner's collision margin, m (default: the scene's)")
+      ->check(CLI::Range(0.0, 0.1));
+  app.add_option("--planner-model", o->planner_model, "wire model of ftwire-plan")
+      ->check(CLI::IsMember({"loaded", "rod"}));
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every trial ran (target not checked)");
   app.add_option("--min-success", o->min_success, "target: closed-loop success rate")
       ->check(CLI::Range(0.0, 1.0));

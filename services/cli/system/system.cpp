@@ -10,6 +10,7 @@
 
 #include "ftwire/bridge/scene.hpp"
 #include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/sim/presets.hpp"
@@ -256,6 +257,9 @@ Identified System::identify(const IdentifyOptions& o) {
     }
     std::this_thread::sleep_for(50ms);
   }
+  // Freeze the estimate: the tasks that follow run on it, and their samples (taken at every rest)
+  // must not change the model under a running task.
+  if (o.hold) command("ftwire-identify", "hold");
   Identified r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   // The latched parameters are the result; the command's JSON says whether they converged.
@@ -352,6 +356,26 @@ std::optional<wire_msgs::msg::PlanResult> System::plan(wire_msgs::msg::PlanReque
   return planner_->call(std::move(req), std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)));
 }
 
+std::string System::command(const std::string& target, const std::string& verb, double timeout_s) {
+  if (!commander_) {
+    commander_ = std::make_unique<decltype(commander_)::element_type>(
+        participant_, topics::kServiceCommand, topics::kServiceReply, client_ + "-cmd");
+    if (!commander_->wait_for_peer(10s))
+      throw Abort("no service answered commands on DDS domain " + std::to_string(domain_));
+  }
+  check();
+  wire_msgs::msg::ServiceCommand c;
+  c.header().stamp(dds::to_msg_time(dds::now_ns()));
+  c.target(target);
+  c.verb(verb);
+  const auto r =
+      commander_->call(c, std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)),
+                       [&](const wire_msgs::msg::ServiceReply& m) { return m.service() == target; });
+  if (!r) throw Abort(target + " did not answer '" + verb + "' within " + std::to_string(timeout_s) + " s");
+  if (!r->ok()) throw Abort(target + " refused '" + verb + "': " + r->message());
+  return r->message();
+}
+
 std::string System::stop_children() {
   std::string failure;
   // Reverse start order: the arm first, the simulator last.
@@ -368,6 +392,7 @@ std::string System::stop_children() {
 std::string System::shutdown() {
   std::string failure = stop_children();
   planner_.reset();
+  commander_.reset();
   scene_.reset();
   task_.reset();
   events_.reset();

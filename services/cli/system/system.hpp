@@ -14,6 +14,7 @@
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/PlanResultPubSubTypes.h>
 #include <wire_msgs/msg/ScenePubSubTypes.h>
+#include <wire_msgs/msg/ServiceCommandPubSubTypes.h>
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
 #include <wire_msgs/msg/TaskStatusPubSubTypes.h>
 #include <wire_msgs/msg/WireParamsPubSubTypes.h>
@@ -60,6 +61,7 @@ struct IdentifyOptions {
   double max_translation = 0.1;  ///< m
   double max_rotation = 0.6;     ///< rad
   double limit_s = 180.0;        ///< whole step
+  bool hold = true;              ///< afterwards, hold ftwire-identify's sampling (its `hold` verb)
 };
 
 /// The latched WireParams after identification.
@@ -119,6 +121,9 @@ class System {
   void wait_healthy(bool sensor_check, std::chrono::seconds timeout = std::chrono::seconds(60));
   /// Runs `ftwire identify --excite` and returns the latched parameters.
   Identified identify(const IdentifyOptions& o);
+  /// Sends `verb` to the service named `target` (ServiceCommand) and returns its reply message;
+  /// throws Abort when the service refuses or does not answer within `timeout_s`.
+  std::string command(const std::string& target, const std::string& verb, double timeout_s = 5.0);
   /// Latest valid (unflagged) wire state, waiting up to `tries` × 50 ms.
   std::optional<geometry::Vec6> valid_wire_state(int tries = 100);
   std::optional<geometry::Pose> arm_pose();
@@ -166,6 +171,9 @@ class System {
   std::unique_ptr<dds::Publisher<wire_msgs::msg::ScenePubSubType>> scene_;
   std::unique_ptr<dds::Requester<wire_msgs::msg::PlanRequestPubSubType, wire_msgs::msg::PlanResultPubSubType>>
       planner_;
+  std::unique_ptr<
+      dds::Requester<wire_msgs::msg::ServiceCommandPubSubType, wire_msgs::msg::ServiceReplyPubSubType>>
+      commander_;
 };
 
 }  // namespace ftwire::cli::system

@@ -190,8 +190,15 @@ class SimChain {
     }
     wc.arm.max_linear_speed = 0.15;
     wc.arm.max_angular_speed = 1.0;
-    wc.arm.position_noise_std = 0.0;
-    wc.arm.rotation_noise_std = 0.0;
+    // FTWIRE_STUDY_ARM_NOISE=per_command|pose_field keeps the simulator's arm noise (ArmState.b is
+    // the pose actually reached, so identification should not care); unset: a noise-free arm.
+    const char* arm_noise = std::getenv("FTWIRE_STUDY_ARM_NOISE");
+    if (arm_noise == nullptr) {
+      wc.arm.position_noise_std = 0.0;
+      wc.arm.rotation_noise_std = 0.0;
+    } else if (std::string(arm_noise) == "pose_field") {
+      wc.arm.noise_model = sim::ArmNoiseModel::kPoseField;
+    }
     world_ = std::make_unique<sim::World>(wc);
     sensing::PipelineConfig pc;
     if (!ideal_sensor) {

@@ -4,7 +4,11 @@
 // max total time per request (validation + solve + post-processing), median post-processing
 // time, validity checks per second (cached or not) and forward-model evaluations per second over
 // the whole request. "RRTstar" is the default (RRTConnect-seeded RRT*); "RRTstar_plain" is
-// single-tree RRT* from the start, for reference.
+// single-tree RRT* from the start, for reference. "*_loaded" plans with the gravity-loaded
+// model (make_loaded_rod_model, g along −z of the base frame) between the heavy wire's
+// equilibria at the scene's start and goal poses: "narrow_loaded" for the scene's 2 mm wire
+// with its 5 mm margin, "narrow3mm_loaded" for the 3 mm preset with a 10 mm margin (the setting
+// of `ftwire experiment plan` in the README).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +17,9 @@
 
 #include "ftwire/planning/planner.hpp"
 #include "ftwire/planning/problem.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/presets.hpp"
 
 namespace ftwire::planning {
 namespace {
@@ -25,13 +32,40 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void run(benchmark::State& state, const std::string& scene, std::string planner_name) {
+void run(benchmark::State& state, const std::string& scene, std::string planner_name,
+         const std::string& preset = "nitinol-2mm-820") {
   Problem p = load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + scene + ".yaml");
   if (planner_name == "RRTstar_plain") {
     planner_name = "RRTstar";
     p.config.seed_rrtstar = false;
   }
-  WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
+  std::shared_ptr<WireModel> model = make_rod_model(p.wire, 50);
+  if (planner_name.ends_with("_loaded")) {
+    planner_name = planner_name.substr(0, planner_name.size() - 7);
+    sim::Wire heavy = sim::preset(preset);
+    if (preset != "nitinol-2mm-820") {  // the preset's wire, the same normalised start and goal
+      rod::WireParams w = p.wire;
+      w.c = heavy.c;
+      w.L = heavy.L;
+      w.radius = heavy.radius;
+      p.start = rod::denormalise(w, rod::normalise(p.wire, p.start));
+      p.goal = rod::denormalise(w, rod::normalise(p.wire, p.goal));
+      p.wire = w;
+      p.config.collision_margin = 0.010;
+    }
+    const Vec3 g(0.0, 0.0, -9.80665);
+    const auto weightless = make_rod_model(p.wire, 2);
+    const auto s = sim::add_gravity(heavy, g, weightless->evaluate(p.start).tip, p.start);
+    const auto e = sim::add_gravity(heavy, g, weightless->evaluate(p.goal).tip, p.goal);
+    if (!s.converged || !e.converged) {
+      state.SkipWithError("no heavy-wire equilibrium at the start or goal pose");
+      return;
+    }
+    p.start = s.a;
+    p.goal = e.a;
+    model = make_loaded_rod_model(p.wire, heavy.rho_a, g, 50);
+  }
+  WirePlanner planner(model, p.scene, p.config);
   for (auto _ : state) {
     std::vector<double> times, totals, post;
     int ok = 0;
@@ -74,6 +108,13 @@ BENCHMARK_CAPTURE(run, narrow_RRTConnect, std::string("narrow_passage"), std::st
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, narrow_RRTstar_plain, std::string("narrow_passage"), std::string("RRTstar_plain"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(run, narrow_loaded_RRTstar, std::string("narrow_passage"), std::string("RRTstar_loaded"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(run, narrow3mm_loaded_RRTstar, std::string("narrow_passage"), std::string("RRTstar_loaded"),
+                  std::string("nitinol-3mm-820"))
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, open_RRTstar, std::string("open"), std::string("RRTstar"))

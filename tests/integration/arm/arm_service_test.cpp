@@ -72,6 +72,8 @@ class Sim {
     hook_ = std::move(f);
   }
   void publish_wire(bool on) { wire_on_ = on; }
+  /// From now on the arm refuses every command (stays where it is), as an out-of-reach target.
+  void refuse(bool on) { refuse_ = on; }
   void collision() {
     wire_msgs::msg::Event e;
     e.header().stamp(dds::to_msg_time(dds::now_ns()));
@@ -141,7 +143,9 @@ class Sim {
         std::lock_guard lock(mutex_);
         if (moving_ && now >= due_) {
           const auto r = rod::shoot(kWire, last_target_, a_);
-          if (r.converged) {
+          if (refuse_) {
+            status_ = "refused: out of reach: 0.81 m from the base, the wire allows 0.80 m";
+          } else if (r.converged) {
             a_ = r.a;
             b_ = last_target_;
             status_ = "ok";
@@ -172,6 +176,7 @@ class Sim {
     }
   }
 
+  std::atomic<bool> refuse_{false};
   mutable std::mutex mutex_;
   Vec6 a_;
   Pose b_ = Pose::Identity();
@@ -308,6 +313,26 @@ TEST(ArmService, CollisionEventMidTaskStopsAndHolds) {
   // The last command holds the pose the arm was at.
   EXPECT_LT((rig.sim.last_target().matrix() - rig.sim.b().matrix()).norm(), 1e-9);
   EXPECT_GT(rod::distance(kWire, rig.sim.a(), kGoal), 0.1);
+}
+
+TEST(ArmService, RefusedCommandStops) {
+  Rig rig;
+  ASSERT_TRUE(rig.ready());
+  rig.sim.on_command_count([&](int n) {
+    if (n == 3) rig.sim.refuse(true);
+  });
+  const auto done = run(rig.client, goto_request(kGoal));
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::FAILED);
+  EXPECT_EQ(done->reason().rfind("driver", 0), 0u) << done->reason();
+  EXPECT_NE(done->reason().find("out of reach"), std::string::npos) << done->reason();
+  std::this_thread::sleep_for(100ms);
+  EXPECT_LE(rig.sim.commands(), 4) << "no further steps after the refusal (the hold is one command)";
+  // A task after the refusal is not stopped by the old refused status.
+  rig.sim.refuse(false);
+  const auto again = run(rig.client, goto_request(kGoal));
+  ASSERT_TRUE(again) << rig.arm.stderr_text();
+  EXPECT_EQ(again->state(), S::SUCCEEDED) << again->reason();
 }
 
 TEST(ArmService, StaleWireStateStops) {

@@ -371,6 +371,22 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
   ASSERT_TRUE(unknown);
   EXPECT_FALSE(unknown->ok());
 
+  // 5b. `hold`: rest periods pass without a sample until `resume` (then sampling goes on).
+  auto held = command("hold");
+  ASSERT_TRUE(held);
+  EXPECT_TRUE(held->ok()) << held->message();
+  for (int k = 0; k < 2; ++k)
+    visit(poses[static_cast<std::size_t>(k)].second, poses[static_cast<std::size_t>(k)].first);
+  pause_world();
+  st = status();
+  EXPECT_TRUE(st["held"].get<bool>()) << st.dump();
+  EXPECT_EQ(st["samples"].get<int>(), 0) << st.dump();
+  EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
+  held = command("resume");
+  ASSERT_TRUE(held);
+  EXPECT_TRUE(held->ok()) << held->message();
+  EXPECT_FALSE(status()["held"].get<bool>());
+
   // 6. Degenerate data (every sample at one pose): a status, never a WireParams.
   ParamsSub watch(participant_, dds::topics::kParams, dds::Role::kLatched);
   for (int k = 0; k < 4; ++k) visit(poses[1].second, poses[1].first, 500ms);

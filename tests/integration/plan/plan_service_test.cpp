@@ -130,7 +130,7 @@ const char* kServiceConfig =
     "  wire_length: 0.82\n"
     "  wire_radius: 0.001\n"
     "  margin: 0.005\n"
-    "  workspace_radius: 1.0\n";
+    "  workspace_radius: 0.8036\n";  // the narrow-passage scene's: the arm's reach, 0.98 L
 
 TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
   const planning::Problem narrow = planning::load_problem(scene_path("narrow_passage"));
@@ -216,7 +216,11 @@ TEST(PlanService, BadConfigurationExits2WithOneLine) {
            {"ftwire-plan:\n  max_concurrent: 0\n", "ftwire-plan.max_concurrent"},
            {"ftwire-plan:\n  planner: AStar\n", "ftwire-plan.planner"},
            {"ftwire-plan:\n  max_concurent: 2\n", "ftwire-plan.max_concurent"},
-           {"ftwire-plan:\n  scene_file: /nonexistent.yaml\n", "ftwire-plan.scene_file"}}) {
+           {"ftwire-plan:\n  scene_file: /nonexistent.yaml\n", "ftwire-plan.scene_file"},
+           {"ftwire-plan:\n  model: heavy\n", "ftwire-plan.model"},
+           {"ftwire-plan:\n  model: loaded\n", "ftwire-plan.line_density_kg_m"},
+           {"ftwire-plan:\n  model: loaded\n  line_density_kg_m: 0.02\n  gravity_base: [0, 0]\n",
+            "ftwire-plan.gravity_base"}}) {
     ChildProcess p({binary("ftwire-plan"), "--config", write_config(text)});
     const auto rc = p.wait(20s);
     ASSERT_TRUE(rc.has_value());

@@ -5,4 +5,7 @@ if(TARGET ftwire_rod)
     DEPS ftwire::planning
     LABELS unit planning
     TIMEOUT 60)
+  if(TARGET ftwire_sim)
+    target_sources(test_planning PRIVATE test_loaded_model.cpp)
+  endif()
 endif()

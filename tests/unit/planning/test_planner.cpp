@@ -145,7 +145,16 @@ TEST(Planner, GoalShapeIsFittedOrRefusedClearly) {
 #ifdef FTWIRE_ROD_HAS_SHAPE_FIT
   ASSERT_TRUE(g.ok) << g.error;
   EXPECT_LT(g.fit_rms, 1e-4);
-  EXPECT_LT(rod::distance(p.wire, g.a, p.goal), 1e-2);
+  // The scene's goal is a planar circular arc: its centreline alone does not fix the wrench (a
+  // twisted wire with a transverse force has the same centreline), so check the shape, not a.
+  const auto fitted = model->evaluate(g.a).points;
+  ASSERT_EQ(fitted.size(), goal_shape.size());
+  for (std::size_t k = 0; k < fitted.size(); ++k) EXPECT_LT((fitted[k] - goal_shape[k]).norm(), 1e-4) << k;
+  // A generic (non-planar) shape fixes the wrench.
+  const Vec6 a_generic = test::from_hat(p, test::hat(0.2, -0.5, 1.5, -1.0, 1.0, 0.5));
+  const ResolvedGoal h = resolve_goal(GoalSpec::from_shape(model->evaluate(a_generic).points), *model);
+  ASSERT_TRUE(h.ok) << h.error;
+  EXPECT_LT(rod::distance(p.wire, h.a, a_generic), 1e-2);
 #else
   EXPECT_FALSE(g.ok);
   EXPECT_NE(g.error.find("goal shape fit failed"), std::string::npos) << g.error;

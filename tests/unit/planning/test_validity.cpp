@@ -99,8 +99,8 @@ TEST_F(Validity_, MotionValidatorRejectsTheStraightLineThroughThePost) {
   ompl::base::ScopedState<> s1(si), s2(si);
   space->set_wrench(s1.get(), problem.start);
   space->set_wrench(s2.get(), problem.goal);
-  // Resolution: ‖ŝ2 − ŝ1‖ = 2.35 → ceil(2.35 / 0.05) = 47 segments.
-  EXPECT_EQ(space->validSegmentCount(s1.get(), s2.get()), 47u);
+  // Resolution: ‖ŝ2 − ŝ1‖ = ‖(0, −1, −2.5, 0, 0, 0)‖ = 2.693 → ceil(2.693 / 0.05) = 54 segments.
+  EXPECT_EQ(space->validSegmentCount(s1.get(), s2.get()), 54u);
   EXPECT_FALSE(si->checkMotion(s1.get(), s2.get()));
   std::pair<ompl::base::State*, double> last{si->allocState(), 0.0};
   EXPECT_FALSE(si->checkMotion(s1.get(), s2.get(), last));

@@ -1,0 +1,128 @@
+// Gravity-loaded planning model: weightless limit, tip = the heavy wire's equilibrium (checked by
+// the simulator's Newton solver), sag direction, bad input, and a narrow-passage plan whose
+// waypoints are re-validated with the loaded rod and a fresh FCL checker.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "common.hpp"
+#include "ftwire/collision/checker.hpp"
+#include "ftwire/planning/model.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/loaded_rod.hpp"
+
+namespace ftwire::planning {
+namespace {
+
+using test::from_hat;
+using test::hat;
+using test::scene_path;
+
+constexpr double kRhoA = 0.0203;  // 2 mm Nitinol, kg/m
+const Vec3 kDown(0.0, 0.0, -9.80665);
+
+sim::Wire heavy(const rod::WireParams& p, double rho_a) {
+  sim::Wire w;
+  w.c = p.c;
+  w.L = p.L;
+  w.radius = p.radius;
+  w.rho_a = rho_a;
+  return w;
+}
+
+TEST(LoadedModel, WeightlessIsTheRodModel) {
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  const auto rod_model = make_rod_model(p.wire, 30);
+  for (const auto& model : {make_loaded_rod_model(p.wire, 0.0, kDown, 30),
+                            make_loaded_rod_model(p.wire, kRhoA, Vec3::Zero(), 30)}) {
+    for (const Vec6& x : {hat(0, 0, 2.5, 0, 0, 0), hat(0.3, -1, 1.5, -2, 1, 0.5)}) {
+      const Vec6 a = from_hat(p, x);
+      const auto s = model->evaluate(a);
+      const auto r = rod_model->evaluate(a);
+      ASSERT_TRUE(s.ok && r.ok);
+      EXPECT_LT((s.tip.matrix() - r.tip.matrix()).norm(), 1e-12);
+      EXPECT_EQ(s.stable, r.stable);
+      EXPECT_LT((s.points.back() - r.points.back()).norm(), 1e-12);
+    }
+  }
+}
+
+TEST(LoadedModel, TipIsTheHeavyWiresEquilibrium) {
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  const auto model = make_loaded_rod_model(p.wire, kRhoA, kDown, 41);
+  const sim::Wire w = heavy(p.wire, kRhoA);
+  for (const Vec6& x :
+       {hat(0, 0, 2.5, 0, 0, 0), hat(0.2, -0.5, 1.5, -1, 1, 0.5), hat(0, 0.3, 0.5, 2, 0, 1)}) {
+    const Vec6 a = from_hat(p, x);
+    const auto s = model->evaluate(a);
+    ASSERT_TRUE(s.ok) << s.error;
+    ASSERT_EQ(s.points.size(), 41u);
+    EXPECT_LT(s.points.front().norm(), 1e-12);
+    EXPECT_LT((s.points.back() - s.tip.translation()).norm(), 1e-9);
+    // Newton on the tip pose (the simulator's solver, not this model's code) from a seed 5 % off
+    // must come back to a: the model's b is the equilibrium pose of the heavy wire for a.
+    const auto e = sim::solve_equilibrium(w, kDown, s.tip, a * 1.05);
+    ASSERT_TRUE(e.converged) << e.error;
+    EXPECT_LT(rod::distance(p.wire, e.a, a), 1e-6);
+    EXPECT_EQ(e.stable, s.stable);
+  }
+}
+
+TEST(LoadedModel, TheWireSagsAlongGravity) {
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Vec6 a = from_hat(p, hat(0, 0, 2.5, 0, 0, 0));  // a planar arc in the base x–y plane
+  for (const double sign : {-1.0, 1.0}) {
+    const auto s = make_loaded_rod_model(p.wire, kRhoA, sign * Vec3(0, 0, 9.80665), 41)->evaluate(a);
+    ASSERT_TRUE(s.ok) << s.error;
+    double z_sum = 0.0;
+    for (const auto& q : s.points) z_sum += q.z();
+    // Weightless: z ≡ 0. Heavy: the whole wire bends towards g (by centimetres for γ ≈ 2).
+    EXPECT_GT(sign * z_sum / static_cast<double>(s.points.size()), 0.005) << sign;
+  }
+}
+
+TEST(LoadedModel, BadParametersThrow) {
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  EXPECT_THROW((void)make_loaded_rod_model(p.wire, -0.01, kDown), std::invalid_argument);
+  EXPECT_THROW((void)make_loaded_rod_model(p.wire, kRhoA, Vec3(NAN, 0, 0)), std::invalid_argument);
+  rod::WireParams bad = p.wire;
+  bad.L = -1.0;
+  EXPECT_THROW((void)make_loaded_rod_model(bad, kRhoA, kDown), std::invalid_argument);
+  const auto s = make_loaded_rod_model(p.wire, kRhoA, kDown)->evaluate(Vec6::Constant(NAN));
+  EXPECT_FALSE(s.ok);
+}
+
+TEST(LoadedModel, NarrowPassagePlanIsCollisionFreeForTheHeavyWire) {
+  Problem p = load_problem(scene_path("narrow_passage"));
+  // Start and goal: the heavy wire's equilibria at the weightless start and goal poses.
+  const auto weightless = make_rod_model(p.wire, 2);
+  const sim::Wire w = heavy(p.wire, kRhoA);
+  const auto s = sim::add_gravity(w, kDown, weightless->evaluate(p.start).tip, p.start);
+  const auto g = sim::add_gravity(w, kDown, weightless->evaluate(p.goal).tip, p.goal);
+  ASSERT_TRUE(s.converged && s.stable && g.converged && g.stable) << s.error << g.error;
+  p.start = s.a;
+  p.goal = g.a;
+  WirePlanner planner(make_loaded_rod_model(p.wire, kRhoA, kDown, 50), p.scene, p.config);
+  PlanRequest q;
+  q.start = p.start;
+  q.goal = GoalSpec::from_wrench(p.goal);
+  const auto r = planner.plan(q);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  collision::CollisionChecker fcl(p.scene, {p.wire.radius, p.config.collision_margin});
+  sim::RodOptions o;
+  o.points = 50;
+  o.steps = 490;  // finer than the model's rule: an independent integration
+  for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
+    const auto& wp = r.waypoints[k];
+    const auto rr = sim::integrate_rod(w, kDown, wp.a, o);
+    ASSERT_TRUE(rr.ok) << k;
+    EXPECT_TRUE(rr.stability.stable) << "waypoint " << k;
+    EXPECT_FALSE(fcl.in_collision(rr.points, rr.tip)) << "waypoint " << k;
+    EXPECT_LT((wp.b.translation() - rr.tip.translation()).norm(), 1e-5) << k;
+  }
+  EXPECT_LT(rod::distance(p.wire, r.waypoints.back().a, p.goal), p.config.goal_tolerance + 1e-9);
+}
+
+}  // namespace
+}  // namespace ftwire::planning
