@@ -2,11 +2,24 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cmath>
 
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/identification/model.hpp"
 
 namespace ftwire::identification {
+namespace {
+
+/// Huber loss by residual scaling: each 6-block r_i with ‖r_i‖ = q > δ is scaled so that its
+/// squared norm is 2δq − δ² (continuous with q² and its slope at q = δ).
+void huber_in_place(Eigen::VectorXd& r, double delta) {
+  for (Eigen::Index i = 0; i + 6 <= r.size(); i += 6) {
+    const double q = r.segment<6>(i).norm();
+    if (q > delta) r.segment<6>(i) *= std::sqrt(2.0 * delta * q - delta * delta) / q;
+  }
+}
+
+}  // namespace
 
 bool absolute_residuals(const rod::WireParams& p, std::span<const Sample> samples, const CostOptions& opt,
                         Eigen::VectorXd& r) {
@@ -58,6 +71,7 @@ bool absolute_residuals(const rod::WireParams& p, std::span<const Sample> sample
       if (cols == 12) A.block<6, 6>(6 * i, 6) = J * ((s.t - t_mean) / t_span);
     }
   }
+  if (whiten && opt.noise.huber_delta > 0.0) huber_in_place(r, opt.noise.huber_delta);
   if (offset) {
     // r ← r + A·o*, o* = argmin ‖r + A o‖ (columns scaled to unit norm, tiny ridge so that a
     // rank-deficient A — too few or too similar samples — still gives a smooth projection).

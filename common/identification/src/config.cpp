@@ -14,6 +14,8 @@ std::optional<std::string> EstimatorConfig::validate() const {
   if (cost.noise.enabled && (!(cost.noise.torque_Nm > 0.0) || !(cost.noise.force_N > 0.0) ||
                              !(cost.noise.rotation_rad > 0.0) || !(cost.noise.translation_m > 0.0)))
     return "cost.noise: every σ must be > 0";
+  if (!(cost.noise.huber_delta >= 0.0) || !std::isfinite(cost.noise.huber_delta))
+    return "cost.noise.huber_delta must be ≥ 0 (0 = plain least squares)";
   if (pso.particles < 2) return "pso.particles must be ≥ 2";
   if (pso.iterations_per_update < 0) return "pso.iterations_per_update must be ≥ 0";
   if (!(pso.max_velocity > 0.0) || pso.max_velocity > 1.0) return "pso.max_velocity must be in (0, 1]";
@@ -27,6 +29,8 @@ std::optional<std::string> EstimatorConfig::validate() const {
   if (data.min_distinct_poses < 1) return "data.min_distinct_poses must be ≥ 1";
   if (!(data.min_pose_separation >= 0.0)) return "data.min_pose_separation must be ≥ 0";
   if (!(convergence.max_relative_sigma > 0.0)) return "convergence.max_relative_sigma must be > 0";
+  if (!(convergence.max_outlier_fraction >= 0.0 && convergence.max_outlier_fraction <= 1.0))
+    return "convergence.max_outlier_fraction must be in [0, 1]";
   if (!(convergence.max_relative_change > 0.0)) return "convergence.max_relative_change must be > 0";
   if (!(convergence.max_condition > 1.0)) return "convergence.max_condition must be > 1";
   if (max_samples != 0 && max_samples < data.min_samples)

@@ -24,8 +24,9 @@ const EstimatorConfig& checked(const EstimatorConfig& c) {
 
 /// Applies the documented converged rule (ConvergenceOptions) to a kOk estimate.
 bool converged_rule(const Estimate& e, const Estimate& prev, const Parameterisation& param,
-                    const ConvergenceOptions& opt) {
+                    const ConvergenceOptions& opt, bool whitened) {
   if (!e.ok() || !e.lm_converged) return false;
+  if (whitened && !(e.outliers <= opt.max_outlier_fraction * e.samples)) return false;
   const Eigen::Vector4d eta(e.c[0], e.c[1], e.c[2], e.L);
   const Eigen::Vector4d sig(e.sigma_c[0], e.sigma_c[1], e.sigma_c[2], e.sigma_L);
   for (int j = 0; j < 4; ++j) {
@@ -232,6 +233,13 @@ const Estimate& Estimator::update() {
   e.cost = lm.cost;
   e.rms = lm.r.size() > 0 ? std::sqrt(lm.cost / static_cast<double>(lm.r.size())) : 0.0;
   e.lm_converged = lm.converged;
+  e.outliers = 0;
+  if (cost.noise.enabled && cost.kind == CostKind::kAbsolute) {
+    // Huber-scaled blocks keep ‖r_i‖ > δ exactly when the unscaled norm exceeds δ.
+    const double delta = cost.noise.huber_delta > 0.0 ? cost.noise.huber_delta : 5.0;
+    for (Eigen::Index i = 0; i + 6 <= lm.r.size(); i += 6)
+      e.outliers += lm.r.segment<6>(i).norm() > delta ? 1 : 0;
+  }
   e.lm_iterations = lm.iterations;
 
   const Uncertainty u = gauss_newton_uncertainty(lm.jacobian, lm.r, param_, lm.theta);
@@ -247,7 +255,7 @@ const Estimate& Estimator::update() {
   e.sigma_c = u.sigma.head<3>();
   e.sigma_L = u.sigma[3];
   e.status = Status::kOk;
-  e.converged = converged_rule(e, state_.previous, param_, cfg.convergence);
+  e.converged = converged_rule(e, state_.previous, param_, cfg.convergence, cfg.cost.noise.enabled);
   return finish();
 }
 

@@ -85,7 +85,8 @@ json config_json(const EstimatorConfig& c) {
           {"torque_Nm", c.cost.noise.torque_Nm},
           {"force_N", c.cost.noise.force_N},
           {"rotation_rad", c.cost.noise.rotation_rad},
-          {"translation_m", c.cost.noise.translation_m}}},
+          {"translation_m", c.cost.noise.translation_m},
+          {"huber_delta", c.cost.noise.huber_delta}}},
         {"gravity",
          {{"enabled", c.cost.gravity.enabled},
           {"line_density_kg_m", c.cost.gravity.line_density_kg_m},
@@ -120,7 +121,8 @@ json config_json(const EstimatorConfig& c) {
        {{"max_relative_sigma", c.convergence.max_relative_sigma},
         {"bound_margin", c.convergence.bound_margin},
         {"max_relative_change", c.convergence.max_relative_change},
-        {"max_condition", c.convergence.max_condition}}},
+        {"max_condition", c.convergence.max_condition},
+        {"max_outlier_fraction", c.convergence.max_outlier_fraction}}},
       {"seed", c.seed},
       {"max_samples", c.max_samples},
   };
@@ -182,6 +184,7 @@ EstimatorConfig config_from(const json& j) {
       optd(g, "force_N", c.cost.noise.force_N);
       optd(g, "rotation_rad", c.cost.noise.rotation_rad);
       optd(g, "translation_m", c.cost.noise.translation_m);
+      optd(g, "huber_delta", c.cost.noise.huber_delta);
     }
     if (k.contains("gravity")) {
       const json& g = k.at("gravity");
@@ -230,6 +233,7 @@ EstimatorConfig config_from(const json& j) {
     optd(v, "bound_margin", c.convergence.bound_margin);
     optd(v, "max_relative_change", c.convergence.max_relative_change);
     optd(v, "max_condition", c.convergence.max_condition);
+    optd(v, "max_outlier_fraction", c.convergence.max_outlier_fraction);
   }
   opt(j, "seed", c.seed);
   opt(j, "max_samples", c.max_samples);
@@ -274,6 +278,7 @@ json estimate_json(const Estimate& e) {
           {"converged", e.converged},
           {"cost", num(e.cost)},
           {"rms", num(e.rms)},
+          {"outliers", e.outliers},
           {"condition", num(e.condition)},
           {"lm_converged", e.lm_converged},
           {"lm_iterations", e.lm_iterations},
@@ -296,6 +301,7 @@ Estimate estimate_from(const json& j) {
   e.converged = j.at("converged").get<bool>();
   e.cost = num(j.at("cost"));
   e.rms = num(j.at("rms"));
+  if (j.contains("outliers")) e.outliers = j.at("outliers").get<int>();
   e.condition = num(j.at("condition"));
   e.lm_converged = j.at("lm_converged").get<bool>();
   e.lm_iterations = j.at("lm_iterations").get<int>();

@@ -62,6 +62,53 @@ TEST(Estimator, NoisyDataWithinToleranceAndSigmaIsHonest) {
   EXPECT_GT(e.sigma_c[0], 0.0);
 }
 
+/// Two updates on `samples` (the converged rule needs two agreeing ones).
+Estimate twice(const std::vector<Sample>& samples, const EstimatorConfig& c) {
+  Estimator est(c);
+  for (const Sample& s : samples) EXPECT_FALSE(est.add_sample(s).has_value());
+  (void)est.update();
+  return est.update();
+}
+
+TEST(Estimator, HuberAbsorbsOneBadSampleAndManyAreNeverConverged) {
+  // Noise weighting set to the data's noise: good samples have whitened norms below the Huber
+  // δ = 5. One sample 40σ off in force (a wrench averaged over a motion) is down-weighted and
+  // the estimate stays accurate and converged; when half the samples are off, rule 6 (at most
+  // 20 % outliers) withholds `converged`.
+  const rod::WireParams truth = syn::params_of(syn::nitinol_presets()[1]);
+  const syn::Noise noise = syn::default_noise();
+  const auto t = syn::make_trajectory(truth, 10, 33, noise);
+  EstimatorConfig c = config(CostKind::kAbsolute);
+  c.cost.noise.enabled = true;
+  c.cost.noise.torque_Nm = noise.torque_Nm;
+  c.cost.noise.force_N = noise.force_N;
+  c.cost.noise.rotation_rad = noise.rotation_rad;
+  c.cost.noise.translation_m = noise.translation_m;
+  const Estimate g = twice(t.noisy, c);
+  expect_within(g, truth, 0.03);
+  EXPECT_EQ(g.outliers, 0);
+  EXPECT_TRUE(g.converged);
+
+  std::vector<Sample> one = t.noisy;
+  one[4].a.tail<3>() += Vec3(40.0 * noise.force_N, 0.0, 0.0);
+  const Estimate h = twice(one, c);
+  expect_within(h, truth, 0.03);
+  EXPECT_EQ(h.outliers, 1);
+  EXPECT_TRUE(h.converged);
+
+  std::vector<Sample> half = t.noisy;
+  for (std::size_t i = 0; i < half.size(); i += 2)
+    half[i].a.tail<3>() += 10.0 * noise.force_N * Vec3(std::cos(1.3 * i), std::sin(1.3 * i), 0.5);
+  const Estimate w = twice(half, c);
+  ASSERT_TRUE(w.ok()) << w.message;
+  EXPECT_GE(w.outliers, 3);
+  EXPECT_FALSE(w.converged);
+  // Rules 1–5 alone would call it converged: rule 6 is what withholds it.
+  EstimatorConfig lax = c;
+  lax.convergence.max_outlier_fraction = 1.0;
+  EXPECT_TRUE(twice(half, lax).converged);
+}
+
 TEST(Estimator, RoundWireOptionTiesC2AndC3) {
   const rod::WireParams truth = syn::params_of(syn::nitinol_presets()[3]);
   const auto t = syn::make_trajectory(truth, 4, 8, syn::Noise{});

@@ -20,9 +20,16 @@ namespace ftwire::identification {
 ///     estimate pinned to the box is a symptom of a wrong box, not a measurement;
 ///  5. the previous update also had status kOk and every parameter changed by at most
 ///     max_relative_change since then (so the first update is never converged: one needs two
-///     agreeing updates, e.g. before and after new samples, or two swarm rounds on the same data).
+///     agreeing updates, e.g. before and after new samples, or two swarm rounds on the same data);
+///  6. with the noise weighting on (CostOptions::noise, absolute cost), the data fit as well as
+///     the noise allows: at most max_outlier_fraction of the samples have a whitened residual
+///     norm above the Huber δ (Estimate::outliers). One bad sample is absorbed by the Huber
+///     loss; a fit that most samples contradict (seen live: whitened RMS 3–4 with c1 pinned at
+///     2 % of its truth and tiny σ) is not an estimate to drive a robot with, which rules 1–5
+///     let through.
 struct ConvergenceOptions {
   double max_relative_sigma = 0.02;
+  double max_outlier_fraction = 0.2;
   double bound_margin = 1e-3;
   double max_relative_change = 5e-3;
   /// Rule 1 extension: the curvature is treated as rank-deficient (kUnobservable) when the

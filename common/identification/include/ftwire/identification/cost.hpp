@@ -65,6 +65,11 @@ struct NoiseWeighting {
   double force_N = 0.02;        ///< σ of each force component of ã, N
   double rotation_rad = 1e-3;   ///< σ of each rotation component of b̃, rad
   double translation_m = 5e-4;  ///< σ of each translation component of b̃, m
+  /// Huber threshold δ on each sample's whitened residual norm q_i (dimensionless; 0 = plain
+  /// least squares). A sample with q_i > δ counts 2δq_i − δ² instead of q_i², so one bad
+  /// sample (a wrench averaged over a motion, a disturbed rest) cannot pull the estimate to a
+  /// bound. δ = 5 is beyond the 99.9 % point of a good sample (χ² with 6 dof: q ≤ 4.7).
+  double huber_delta = 5.0;
 };
 
 struct CostOptions {

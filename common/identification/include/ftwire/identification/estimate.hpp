@@ -18,7 +18,8 @@ struct Estimate {
   bool converged = false;                             ///< see ConvergenceOptions for the rule
   double cost = 0.0;                                  ///< ‖r‖² at the estimate (weighted, dimensionless)
   double rms = 0.0;                                   ///< √(‖r‖²/m): RMS weighted residual
-  double condition = 0.0;                             ///< see Uncertainty::condition
+  int outliers = 0;        ///< noise weighting on: samples whose whitened residual norm exceeds the Huber δ
+  double condition = 0.0;  ///< see Uncertainty::condition
   bool lm_converged = false;
   int lm_iterations = 0;
   int samples = 0;  ///< samples used by this update
