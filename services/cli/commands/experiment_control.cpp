@@ -2,13 +2,13 @@
 /// system. N random start/goal pairs whose straight line in A is stable; for each pair the arm is
 /// brought to the start (closed loop, loose tolerance) and then drives to the goal in closed loop
 /// (GOTO) and, from the start again, in open loop (OPEN_LOOP: the model's poses computed once),
-/// with the simulator's arm noise off and on (N(0, 10 mm), N(0, 3°) per world axis per command).
+/// with the simulator's arm noise off and on (σ = 10 mm, 3° per world axis; see "Arm noise").
 /// The shape error at the goal is the RMS distance (mm) between the simulator's true centreline
 /// and the model's shape of the goal wrench (identified parameters, as in `ftwire demo`).
 ///
 ///   ftwire experiment control [--pairs N] [--seed S] [--out DIR] [--preset P] [--domain D]
 ///                             [--noise both|on|off] [--no-gate] [--max-closed-noise-mm X]
-///                             [--min-ratio R] [--speed s]
+///                             [--min-ratio R] [--speed s] [--noise-model pose_field|per_command]
 ///
 /// Writes DIR/results.json (per trial and per condition) and prints a table. Exit 0 when the
 /// targets hold — closed loop with noise ≤ --max-closed-noise-mm (6) mean and open/closed ≥
@@ -19,15 +19,17 @@
 /// ftwire-identify, as in the demo); the pairs are drawn with the true parameters so that every
 /// condition runs the same pairs.
 ///
-/// Measured (seed 1, Nitinol 3 mm 820): without arm noise the closed loop removes the open
-/// loop's model error (≈ 5 mm against ≈ 11 mm). With the simulator's arm noise the targets are
-/// not met: the noise is one independent draw per command (sim::Arm), whatever the command's
-/// size, and one draw moves this wire by 1–2 units of the normalised A metric (20–40 mm of
-/// shape), far above ε = 0.05. The closed loop then never satisfies its stop rule and ends on a
-/// fresh draw after its budget; with K = 0.2 the error's stationary spread is
-/// 1/√(K(2 − K)) ≈ 1.7× one draw (K = 1: one draw, measured no better), while the open loop ends
-/// on exactly one draw. Neither gain, averaging, tolerance nor step limits remove a draw that
-/// comes with every correction.
+/// Arm noise: `--noise-model pose_field` (the default) draws the simulator's positioning error as
+/// a repeatable, smooth field of the commanded pose (σ = 10 mm, 3° per world axis, like a real
+/// arm's calibration error): closed-loop feedback can cancel it. `per_command` draws a fresh
+/// error for every command, which no feedback can beat (every correction brings a new draw of
+/// 20–40 mm of shape on this wire; the error's stationary spread is 1/√(K(2 − K)) ≈ 1.7 draws
+/// for K = 0.2).
+///
+/// Measured (seed 1, 30 pairs, Nitinol 3 mm 820, gravity on, pose_field; 822 s): closed loop
+/// 3.39 ± 1.17 mm without arm noise and 4.65 ± 2.71 mm (max 10.5) with it; open loop 3.76 ±
+/// 1.22 mm and 17.47 ± 7.82 mm (max 36.2); open/closed with noise 3.75×; every trial reached its
+/// goal. Without noise both loops end near the identified model's own error (c within 0.5 %).
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
 
 #include <cmath>

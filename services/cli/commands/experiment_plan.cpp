@@ -39,10 +39,9 @@
 
 #include "command_registry.hpp"
 #include "ftwire/dds/convert.hpp"
+#include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/model.hpp"
 #include "ftwire/planning/problem.hpp"
-#include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/equilibrium.hpp"
 #include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/world.hpp"
@@ -67,7 +66,12 @@ struct PlanExpOptions {
   std::string preset = "nitinol-3mm-820";
   int domain = -1;
   std::string scene = "deploy/scenes/narrow_passage.yaml";
-  int waypoints = 15;
+  /// Waypoints of the plan. 40 (segments of ≈ 0.9 normalised units on this scene): each step
+  /// moves along a straight line in A only to first order (ftwire-arm's Jacobian is the
+  /// weightless model's), so long segments let the wire drift off the planned path between
+  /// waypoints; with 15 (≈ 2.6 units) 3 of the first 8 closed-loop trials touched a post with
+  /// every waypoint's shape error ≤ 5.3 mm.
+  int waypoints = 40;
   double time_limit = 5.0;  ///< s, planning
   /// m, the planner's collision margin (< 0: the scene's, 5 mm). 10 mm: the closed loop's
   /// measured path shape error is 4–6 mm mean, up to 14 mm.
@@ -88,7 +92,7 @@ struct PlanExpOptions {
   /// post_left.
   double waypoint_tolerance = 0.15;
   double tolerance = 0.1;  ///< closed loop: ε at the last waypoint
-  int max_steps = 600;     ///< closed loop: step budget of the whole path
+  int max_steps = 1000;    ///< closed loop: step budget of the whole path (40 waypoints: 480–640 used)
 };
 
 struct PlanTrial {
@@ -285,15 +289,12 @@ int PlanExperiment::run() {
                                    geometry::Vec3(0.0, 0.0, -sim::kStandardGravity));
     if ((truth.c - problem_.wire.c).norm() > 1e-9 * truth.c.norm() ||
         std::abs(truth.L - problem_.wire.L) > 1e-9 || std::abs(truth.radius - problem_.wire.radius) > 1e-12) {
-      // The problem is posed for the preset's wire: the same normalised start and goal (the same
-      // weightless shapes when c1/c2 and L agree), the preset's stiffness, length and radius.
+      // The problem is posed for the preset's wire (the same weightless shapes when c1/c2 agree).
       rod::WireParams w = problem_.wire;
       w.c = truth.c;
       w.L = truth.L;
       w.radius = truth.radius;
-      problem_.start = rod::denormalise(w, rod::normalise(problem_.wire, problem_.start));
-      problem_.goal = rod::denormalise(w, rod::normalise(problem_.wire, problem_.goal));
-      problem_.wire = w;
+      problem_ = planning::rescaled_problem(problem_, w);
       std::printf(
           "note: the scene's wire is replaced by the preset %s (start and goal kept in normalised A)\n",
           opt_.preset.c_str());
@@ -306,29 +307,15 @@ int PlanExperiment::run() {
   // The scene's start and goal are weightless wrenches; they fix the gripper poses b_s, b_g. The
   // arm starts at b_s. With the loaded planner model, start and goal become the heavy wire's
   // equilibria at b_s and b_g (gravity homotopy from the weightless solution: the same branch).
-  const auto weightless = planning::make_rod_model(problem_.wire, 2);
-  start_ = problem_.start;
-  goal_ = problem_.goal;
-  const auto fs = weightless->evaluate(problem_.start);
-  const auto fg = weightless->evaluate(problem_.goal);
-  if (!fs.ok || !fs.stable || !fg.ok) {
-    std::fprintf(stderr, "ftwire experiment plan: the scene's start is not a stable configuration\n");
+  const planning::HeavyProblem heavy =
+      planning::heavy_problem(problem_, opt_.planner_model == "loaded" ? rho_a_ : 0.0, g_base_);
+  if (!heavy.ok) {
+    std::fprintf(stderr, "ftwire experiment plan: %s\n", heavy.error.c_str());
     return 2;
   }
-  b_start_ = fs.tip;
-  if (opt_.planner_model == "loaded") {
-    const sim::Wire heavy = sim::preset(opt_.preset);
-    const auto s = sim::add_gravity(heavy, g_base_, fs.tip, problem_.start);
-    const auto g = sim::add_gravity(heavy, g_base_, fg.tip, problem_.goal);
-    if (!s.converged || !s.stable || !g.converged || !g.stable) {
-      std::fprintf(stderr,
-                   "ftwire experiment plan: no stable heavy-wire equilibrium at the scene's %s pose: %s\n",
-                   !s.converged || !s.stable ? "start" : "goal", (!s.converged ? s.error : g.error).c_str());
-      return 2;
-    }
-    start_ = s.a;
-    goal_ = g.a;
-  }
+  b_start_ = heavy.b_start;
+  start_ = heavy.problem.start;
+  goal_ = heavy.problem.goal;
   std::filesystem::create_directories(opt_.out);
   std::vector<PlanTrial> trials;
   for (int k = 0; k < opt_.trials && !system::interrupted(); ++k) {

@@ -15,10 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/planner.hpp"
 #include "ftwire/planning/problem.hpp"
-#include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/equilibrium.hpp"
 #include "ftwire/sim/presets.hpp"
 
 namespace ftwire::planning {
@@ -42,27 +41,22 @@ void run(benchmark::State& state, const std::string& scene, std::string planner_
   std::shared_ptr<WireModel> model = make_rod_model(p.wire, 50);
   if (planner_name.ends_with("_loaded")) {
     planner_name = planner_name.substr(0, planner_name.size() - 7);
-    sim::Wire heavy = sim::preset(preset);
+    const sim::Wire heavy = sim::preset(preset);
     if (preset != "nitinol-2mm-820") {  // the preset's wire, the same normalised start and goal
       rod::WireParams w = p.wire;
       w.c = heavy.c;
       w.L = heavy.L;
       w.radius = heavy.radius;
-      p.start = rod::denormalise(w, rod::normalise(p.wire, p.start));
-      p.goal = rod::denormalise(w, rod::normalise(p.wire, p.goal));
-      p.wire = w;
+      p = rescaled_problem(p, w);
       p.config.collision_margin = 0.010;
     }
     const Vec3 g(0.0, 0.0, -9.80665);
-    const auto weightless = make_rod_model(p.wire, 2);
-    const auto s = sim::add_gravity(heavy, g, weightless->evaluate(p.start).tip, p.start);
-    const auto e = sim::add_gravity(heavy, g, weightless->evaluate(p.goal).tip, p.goal);
-    if (!s.converged || !e.converged) {
-      state.SkipWithError("no heavy-wire equilibrium at the start or goal pose");
+    const HeavyProblem h = heavy_problem(p, heavy.rho_a, g);
+    if (!h.ok) {
+      state.SkipWithError(h.error.c_str());
       return;
     }
-    p.start = s.a;
-    p.goal = e.a;
+    p = h.problem;
     model = make_loaded_rod_model(p.wire, heavy.rho_a, g, 50);
   }
   WirePlanner planner(model, p.scene, p.config);

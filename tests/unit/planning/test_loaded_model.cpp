@@ -3,10 +3,12 @@
 // waypoints are re-validated with the loaded rod and a fresh FCL checker.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "common.hpp"
 #include "ftwire/collision/checker.hpp"
+#include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/model.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/sim/equilibrium.hpp"
@@ -93,16 +95,47 @@ TEST(LoadedModel, BadParametersThrow) {
   EXPECT_FALSE(s.ok);
 }
 
+TEST(HeavyProblem, RescaledKeepsNormalisedStartAndGoalAndBadInputIsRefused) {
+  const Problem p = load_problem(scene_path("narrow_passage"));
+  rod::WireParams stiff = p.wire;
+  stiff.c = p.wire.c * 5.0;
+  stiff.L = 0.9;
+  const Problem q = rescaled_problem(p, stiff);
+  EXPECT_LT((rod::normalise(stiff, q.start) - rod::normalise(p.wire, p.start)).norm(), 1e-12);
+  EXPECT_LT((rod::normalise(stiff, q.goal) - rod::normalise(p.wire, p.goal)).norm(), 1e-12);
+  EXPECT_NEAR(q.start(2), 5.0 * p.start(2) * 0.82 / 0.9, 1e-12);  // τ = τ̂·c2/L
+  EXPECT_EQ(q.wire.L, 0.9);
+  // Weightless: start and goal unchanged, poses given.
+  const HeavyProblem w = heavy_problem(p, 0.0, kDown);
+  ASSERT_TRUE(w.ok) << w.error;
+  EXPECT_EQ(w.problem.start, p.start);
+  EXPECT_GT(w.b_goal.translation().x(), 0.5);
+  EXPECT_FALSE(heavy_problem(p, -1.0, kDown).ok);
+  // An unstable start (Euler buckling) is refused with a reason.
+  Problem buckled = p;
+  const double F = 1.3 * 4.0 * M_PI * M_PI * p.wire.c(2) / (p.wire.L * p.wire.L);
+  buckled.start = (Vec6() << 0, 0, 1e-4, -F, 0, 0).finished();
+  const HeavyProblem b = heavy_problem(buckled, kRhoA, kDown);
+  EXPECT_FALSE(b.ok);
+  EXPECT_NE(b.error.find("start"), std::string::npos) << b.error;
+}
+
 TEST(LoadedModel, NarrowPassagePlanIsCollisionFreeForTheHeavyWire) {
   Problem p = load_problem(scene_path("narrow_passage"));
   // Start and goal: the heavy wire's equilibria at the weightless start and goal poses.
-  const auto weightless = make_rod_model(p.wire, 2);
+  const HeavyProblem hp = heavy_problem(p, kRhoA, kDown);
+  ASSERT_TRUE(hp.ok) << hp.error;
   const sim::Wire w = heavy(p.wire, kRhoA);
-  const auto s = sim::add_gravity(w, kDown, weightless->evaluate(p.start).tip, p.start);
-  const auto g = sim::add_gravity(w, kDown, weightless->evaluate(p.goal).tip, p.goal);
-  ASSERT_TRUE(s.converged && s.stable && g.converged && g.stable) << s.error << g.error;
-  p.start = s.a;
-  p.goal = g.a;
+  for (const auto& [a, b] :
+       {std::pair{hp.problem.start, hp.b_start}, std::pair{hp.problem.goal, hp.b_goal}}) {
+    // The heavy start/goal hold the gripper where the weightless ones do (the loaded tip of a is b).
+    sim::RodOptions ro;
+    ro.points = 2;
+    const auto tip = sim::integrate_rod(w, kDown, a, ro).tip;
+    EXPECT_LT((tip.translation() - b.translation()).norm(), 1e-6);
+  }
+  EXPECT_GT(rod::distance(p.wire, hp.problem.start, p.start), 0.1) << "gravity must change the wrench";
+  p = hp.problem;
   WirePlanner planner(make_loaded_rod_model(p.wire, kRhoA, kDown, 50), p.scene, p.config);
   PlanRequest q;
   q.start = p.start;

@@ -1,0 +1,63 @@
+#include "ftwire/planning/heavy_problem.hpp"
+
+#include "ftwire/planning/model.hpp"
+#include "ftwire/rod/metric.hpp"
+#include "ftwire/sim/equilibrium.hpp"
+
+namespace ftwire::planning {
+
+Problem rescaled_problem(const Problem& problem, const rod::WireParams& wire) {
+  Problem p = problem;
+  p.start = rod::denormalise(wire, rod::normalise(problem.wire, problem.start));
+  p.goal = rod::denormalise(wire, rod::normalise(problem.wire, problem.goal));
+  p.wire = wire;
+  return p;
+}
+
+HeavyProblem heavy_problem(const Problem& problem, double line_density_kg_m, const Vec3& gravity_base) {
+  HeavyProblem h;
+  h.problem = problem;
+  const auto weightless = make_rod_model(problem.wire, 2);
+  const auto fs = weightless->evaluate(problem.start);
+  const auto fg = weightless->evaluate(problem.goal);
+  if (!fs.ok || !fs.stable || !fg.ok || !fg.stable) {
+    h.error =
+        std::string("the weightless ") + (!fs.ok || !fs.stable ? "start" : "goal") + " is not a stable state";
+    return h;
+  }
+  h.b_start = fs.tip;
+  h.b_goal = fg.tip;
+  if (line_density_kg_m == 0.0 || gravity_base.squaredNorm() == 0.0) {  // weightless: nothing to do
+    h.ok = true;
+    return h;
+  }
+  if (!(line_density_kg_m > 0.0) || !gravity_base.allFinite()) {
+    h.error = "line density must be >= 0 (kg/m) and gravity finite (m/s²)";
+    return h;
+  }
+  sim::Wire w;
+  w.c = problem.wire.c;
+  w.L = problem.wire.L;
+  w.radius = problem.wire.radius;
+  w.u_rest = problem.wire.u_rest;
+  w.rho_a = line_density_kg_m;
+  if (auto e = w.validate()) {
+    h.error = *e;
+    return h;
+  }
+  const auto s = sim::add_gravity(w, gravity_base, fs.tip, problem.start);
+  const auto g = sim::add_gravity(w, gravity_base, fg.tip, problem.goal);
+  if (!s.converged || !s.stable || !g.converged || !g.stable) {
+    const bool bad_start = !s.converged || !s.stable;
+    const auto& e = bad_start ? s : g;
+    h.error = std::string("no stable heavy-wire equilibrium at the ") + (bad_start ? "start" : "goal") +
+              " pose" + (e.error.empty() ? std::string() : ": " + e.error);
+    return h;
+  }
+  h.problem.start = s.a;
+  h.problem.goal = g.a;
+  h.ok = true;
+  return h;
+}
+
+}  // namespace ftwire::planning
