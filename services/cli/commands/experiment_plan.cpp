@@ -1,6 +1,6 @@
 /// `ftwire experiment plan`: the narrow-passage experiment of the thesis (§4.2.5, Table 4.4)
 /// over the real system. Each trial starts a fresh system (ftwire-sim with the scene's obstacles
-/// and arm noise N(0, 10 mm), N(0, 3°) per world axis per command, sensing, shape, arm, plan) with
+/// and arm noise σ = 10 mm, 3° per world axis, sensing, shape, arm, plan) with
 /// its own seed, plans from the scene's start to its goal with ftwire-plan (RRT*, FCL), and
 /// executes the plan with ftwire-arm: path tracking in closed loop (TRACK) or the plan's poses
 /// without feedback (OPEN_LOOP). Success = no `collision` Event from the simulator during the
@@ -9,20 +9,23 @@
 ///
 ///   ftwire experiment plan [--trials T] [--seed S] [--out DIR] [--preset P] [--domain D]
 ///                          [--scene FILE] [--waypoints N] [--no-gate] [--min-success X]
+///                          [--margin M] [--planner-model loaded|rod] [--noise-model M] ...
 ///
-/// The wire model of the planner and the controller is the scene's `problem:` wire (the preset's
-/// true parameters; no identification near the obstacles). Writes DIR/results.json and prints a
-/// table; exit 0 when the closed-loop success rate ≥ --min-success (0.95), or with --no-gate when
-/// every trial ran; 1 otherwise; 2 on bad input; 130 on Ctrl-C. "completed" counts the trials
-/// that were collision-free and also reached the goal.
+/// The wire of the planner and the controller is the preset's (true parameters; no
+/// identification near the obstacles); the scene's start and goal are re-posed for it
+/// (planning::rescaled_problem) and, with `--planner-model loaded` (the default), become the
+/// heavy wire's equilibria at the scene's gripper poses (planning::heavy_problem); ftwire-plan
+/// then checks the gravity-loaded shapes. Writes DIR/results.json and prints a table; exit 0
+/// when the closed-loop success rate ≥ --min-success (0.95), or with --no-gate when every trial
+/// ran; 1 otherwise; 2 on bad input; 130 on Ctrl-C. "completed" counts the trials that were
+/// collision-free and also reached the goal.
 ///
-/// Measured (seed 2, 5 + 5 trials, Nitinol 2 mm 820, γ ≈ 2): closed loop 5/5 collision-free but
-/// 0/5 completed — with the simulator's per-command arm noise (one draw moves this wire by 1–2
-/// normalised units) tracking stays near the first waypoints until its budget or an `unstable`
-/// stop; open loop 4/5 collision-free (1 contact with post_left), 2/5 completed. Without noise
-/// the closed loop passes 11 of 15 waypoints (path shape error 4–26 mm: the planner's model has
-/// no gravity, the simulated 2 mm wire sags by up to ~40 mm) and then runs out of steps near the
-/// nearly straight (near-singular) goal.
+/// Defaults and why: the 3 mm wire (5× the 2 mm wire's force signal for the same sensor: on the
+/// 2 mm wire the path shape error was 23 mm mean and 1 of 3 closed-loop trials collision-free,
+/// seed 3), a 10 mm margin (the closed loop's
+/// path shape error reaches 14 mm), pose_field arm noise, 40 waypoints (with 15, 12 of 14
+/// closed-loop trials were collision-free: between far-apart waypoints the first-order steps
+/// drift off the planned path).
 #include <wire_msgs/msg/EventPubSubTypes.h>
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
@@ -38,6 +41,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "ftwire/collision/checker.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/model.hpp"
@@ -58,7 +62,8 @@ using json = nlohmann::json;
 namespace C = wire_msgs::msg::TaskRequest_Constants;
 
 struct PlanExpOptions {
-  int trials = 20;  ///< per mode
+  int trials = 20;     ///< per mode
+  int only_trial = 0;  ///< 1-based: run only this trial (same seed as in the full run); 0 = all
   std::uint64_t seed = 1;
   std::string out = "out/experiment-plan";
   /// The 3 mm wire: 5× the force signal of the 2 mm one for the same sensor noise (the 2 mm
@@ -107,6 +112,11 @@ struct PlanTrial {
   bool collision = false;
   std::string collision_text;
   std::vector<double> path_errors_mm;  ///< per waypoint passed
+  unsigned waypoints_passed = 0;       ///< last TaskStatus waypoint index (where a collision stopped it)
+  /// After a collision: where the true wire touched (arc length, m; < 0: a gripper shape), and
+  /// the true centreline's point there (base wire frame, m) — diagnostics.
+  double contact_arc_m = std::nan("");
+  geometry::Vec3 contact_point = geometry::Vec3::Constant(std::nan(""));
   double goal_error_mm = std::nan("");
   std::string failure;  ///< system failure (the trial did not run to its end)
   [[nodiscard]] bool success() const { return failure.empty() && planned && !collision; }
@@ -119,6 +129,25 @@ class PlanExperiment {
 
  private:
   void run_trial(PlanTrial& t);
+  /// Fills t.contact_arc_m / contact_point from the simulator's truth (the wire stays where the
+  /// contact stopped it): the deepest contact of an FCL check without margin.
+  void locate_contact(PlanTrial& t, system::System& sys) const {
+    const auto tr = sys.truth();
+    if (!tr) return;
+    const auto pts = system::to_points(tr->points());
+    if (pts.size() < 2) return;
+    std::vector<geometry::Vec3> p;
+    for (const auto& q : pts) p.emplace_back(q.x, q.y, q.z);
+    collision::CollisionChecker fcl(problem_.scene, {problem_.wire.radius, 0.002});
+    const auto r = fcl.check(p, dds::from_msg(tr->b()));
+    const collision::Contact* deepest = nullptr;
+    for (const auto& c : r.contacts)
+      if (deepest == nullptr || c.distance < deepest->distance) deepest = &c;
+    if (deepest == nullptr) return;
+    const double ds = problem_.wire.L / static_cast<double>(p.size() - 1);
+    t.contact_arc_m = deepest->segment >= 0 ? (deepest->segment + 0.5) * ds : -1.0;
+    t.contact_point = deepest->point_wire;
+  }
   /// The shape the plan promises at wire state a (the planner's model: loaded or weightless).
   [[nodiscard]] std::vector<system::Point3> expected_shape(const Vec6& a, int points) const {
     return opt_.planner_model == "loaded"
@@ -224,6 +253,7 @@ void PlanExperiment::run_trial(PlanTrial& t) {
               truth, expected_shape(dds::from_array(path[passed - 1].a()), static_cast<int>(truth.size()))));
         }
       });
+      t.waypoints_passed = passed;
       sys.sleep_checked(600ms);
       if (const auto tr = sys.truth()) {
         const auto truth = system::to_points(tr->points());
@@ -233,7 +263,10 @@ void PlanExperiment::run_trial(PlanTrial& t) {
       }
       for (const auto& e : sys.take_events()) {
         if (e.kind() == wire_msgs::msg::Event_Constants::COLLISION && e.source() == "ftwire-sim") {
-          if (!t.collision) t.collision_text = e.text();
+          if (!t.collision) {
+            t.collision_text = e.text();
+            locate_contact(t, sys);
+          }
           t.collision = true;
         }
       }
@@ -274,6 +307,9 @@ json trial_json(const PlanTrial& t) {
           {"reason", t.result.reason},
           {"seconds", t.result.seconds},
           {"path_shape_error_mm", errs},
+          {"waypoints_passed", t.waypoints_passed},
+          {"contact_arc_m", num(t.contact_arc_m)},
+          {"contact_point", {num(t.contact_point.x()), num(t.contact_point.y()), num(t.contact_point.z())}},
           {"goal_shape_error_mm", num(t.goal_error_mm)},
           {"failure", t.failure}};
 }
@@ -319,6 +355,7 @@ int PlanExperiment::run() {
   std::filesystem::create_directories(opt_.out);
   std::vector<PlanTrial> trials;
   for (int k = 0; k < opt_.trials && !system::interrupted(); ++k) {
+    if (opt_.only_trial > 0 && k + 1 != opt_.only_trial) continue;
     for (const bool closed : {true, false}) {
       if ((closed && opt_.modes == "open") || (!closed && opt_.modes == "closed")) continue;
       if (system::interrupted()) break;
@@ -413,6 +450,8 @@ FTWIRE_EXPERIMENT("plan", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--time-limit", o->time_limit, "planning time limit, s")->check(CLI::Range(0.1, 600.0));
   app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
       ->check(CLI::IsMember({"pose_field", "per_command"}));
+  app.add_option("--only-trial", o->only_trial, "run only trial K (1-based, its seed as in the full run)")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--margin", o->margin, "planner's collision margin, m (default: the scene's)")
       ->check(CLI::Range(0.0, 0.1));
   app.add_option("--planner-model", o->planner_model, "wire model of ftwire-plan")
