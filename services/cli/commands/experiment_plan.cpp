@@ -137,6 +137,7 @@ class PlanExperiment {
     const auto pts = system::to_points(tr->points());
     if (pts.size() < 2) return;
     std::vector<geometry::Vec3> p;
+    p.reserve(pts.size());
     for (const auto& q : pts) p.emplace_back(q.x, q.y, q.z);
     collision::CollisionChecker fcl(problem_.scene, {problem_.wire.radius, 0.002});
     const auto r = fcl.check(p, dds::from_msg(tr->b()));
