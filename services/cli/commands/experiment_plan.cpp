@@ -26,6 +26,15 @@
 /// path shape error reaches 14 mm), pose_field arm noise, 40 waypoints (with 15, 12 of 14
 /// closed-loop trials were collision-free: between far-apart waypoints the first-order steps
 /// drift off the planned path).
+///
+/// Measured (seed 1, 20 + 20 trials, defaults, 2145 s): closed loop 19/20 collision-free, 17
+/// reached the goal (the other two ended on the arm's reach limit, `driver: the arm refused`:
+/// the planner's workspace is exactly the arm's reach), path shape error 5.07 ± 3.58 mm (max
+/// 22.5); open loop 13/20 collision-free, 9 reached, 39.2 ± 20.6 mm (max 106). The one
+/// closed-loop contact (trial 8, reproducible with --only-trial 8) touched post_right's exit
+/// edge at arc length 0.38 m near the end of the path, where the planned clearance was the
+/// 10 mm margin and the sensed shape is off by up to ~14 mm on this wire; with --margin 0.015
+/// that trial passes.
 #include <wire_msgs/msg/EventPubSubTypes.h>
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
