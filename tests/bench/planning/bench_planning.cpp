@@ -7,8 +7,8 @@
 // single-tree RRT* from the start, for reference. "*_loaded" plans with the gravity-loaded
 // model (make_loaded_rod_model, g along −z of the base frame) between the heavy wire's
 // equilibria at the scene's start and goal poses: "narrow_loaded" for the scene's 2 mm wire
-// with its 5 mm margin, "narrow3mm_loaded" for the 3 mm preset with a 10 mm margin (the setting
-// of `ftwire experiment plan` in the README).
+// with its 5 mm margin, "narrow3mm_loaded" / "narrow3mm15_loaded" for the 3 mm preset with a
+// 10 / 15 mm margin (the settings of `ftwire experiment plan` in the README).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -32,7 +32,7 @@ double median(std::vector<double> v) {
 }
 
 void run(benchmark::State& state, const std::string& scene, std::string planner_name,
-         const std::string& preset = "nitinol-2mm-820") {
+         const std::string& preset = "nitinol-2mm-820", double margin = 0.010) {
   Problem p = load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + scene + ".yaml");
   if (planner_name == "RRTstar_plain") {
     planner_name = "RRTstar";
@@ -48,7 +48,7 @@ void run(benchmark::State& state, const std::string& scene, std::string planner_
       w.L = heavy.L;
       w.radius = heavy.radius;
       p = rescaled_problem(p, w);
-      p.config.collision_margin = 0.010;
+      p.config.collision_margin = margin;
     }
     const Vec3 g(0.0, 0.0, -9.80665);
     const HeavyProblem h = heavy_problem(p, heavy.rho_a, g);
@@ -109,6 +109,10 @@ BENCHMARK_CAPTURE(run, narrow_loaded_RRTstar, std::string("narrow_passage"), std
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, narrow3mm_loaded_RRTstar, std::string("narrow_passage"), std::string("RRTstar_loaded"),
                   std::string("nitinol-3mm-820"))
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(run, narrow3mm15_loaded_RRTstar, std::string("narrow_passage"), std::string("RRTstar_loaded"),
+                  std::string("nitinol-3mm-820"), 0.015)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, open_RRTstar, std::string("open"), std::string("RRTstar"))
