@@ -205,21 +205,16 @@ void PlanExperiment::run_trial(PlanTrial& t) {
                   opt_.tolerance, opt_.waypoint_tolerance, opt_.max_steps);
     cfg.arm_section = std::string("{") + arm + ", wire_c: " + c + ", wire_length: " + L + "}";
     char plan_cfg[512];
-    if (opt_.planner_model == "loaded") {
-      std::snprintf(
-          plan_cfg, sizeof plan_cfg,
-          "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g, "
-          "model: loaded, line_density_kg_m: %.9g, gravity_base: %s}",
-          c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
-          problem_.config.collision_margin, rho_a_, vec_yaml(g_base_).c_str());
-    } else {
-      std::snprintf(
-          plan_cfg, sizeof plan_cfg,
-          "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g}",
-          c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
-          problem_.config.collision_margin);
-    }
-    cfg.plan_section = plan_cfg;
+    int n = std::snprintf(
+        plan_cfg, sizeof plan_cfg,
+        "{wire_c: %s, wire_length: %s, wire_radius: %.9g, seed: %llu, time_limit: %g, margin: %.9g",
+        c.c_str(), L, w.radius, static_cast<unsigned long long>(t.seed), opt_.time_limit,
+        problem_.config.collision_margin);
+    if (opt_.planner_model == "loaded" && n > 0 && n < static_cast<int>(sizeof plan_cfg))
+      n += std::snprintf(plan_cfg + n, sizeof plan_cfg - static_cast<std::size_t>(n),
+                         ", model: loaded, line_density_kg_m: %.9g, gravity_base: %s", rho_a_,
+                         vec_yaml(g_base_).c_str());
+    cfg.plan_section = std::string(plan_cfg) + "}";
     sys.write_config(cfg);
     sys.connect();
     sys.publish_scene(problem_.scene);  // latched: the simulator's obstacles, the planner's scene
