@@ -87,8 +87,8 @@ struct PlanExpOptions {
   /// every waypoint's shape error ≤ 5.3 mm.
   int waypoints = 40;
   double time_limit = 5.0;  ///< s, planning
-  /// m, the planner's collision margin (< 0: the scene's, 5 mm). 10 mm: the closed loop's
-  /// measured path shape error is 4–6 mm mean, up to 14 mm.
+  /// m, the planner's collision margin, replacing the scene's 5 mm: the closed loop's path shape
+  /// error on the 3 mm wire is ≈ 5 mm mean, up to ~20 mm (15 mm gave no better success rate).
   double margin = 0.010;
   bool no_gate = false;
   double min_success = 0.95;  ///< closed loop
@@ -457,7 +457,7 @@ FTWIRE_EXPERIMENT("plan", [](CLI::App& app) -> std::function<int()> {
       ->check(CLI::IsMember({"pose_field", "per_command"}));
   app.add_option("--only-trial", o->only_trial, "run only trial K (1-based, its seed as in the full run)")
       ->check(CLI::Range(1, 1000));
-  app.add_option("--margin", o->margin, "planner's collision margin, m (default: the scene's)")
+  app.add_option("--margin", o->margin, "planner's collision margin, m (replaces the scene's)")
       ->check(CLI::Range(0.0, 0.1));
   app.add_option("--planner-model", o->planner_model, "wire model of ftwire-plan")
       ->check(CLI::IsMember({"loaded", "rod"}));
