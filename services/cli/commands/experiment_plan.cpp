@@ -33,8 +33,9 @@
 /// 22.5); open loop 13/20 collision-free, 9 reached, 39.2 ± 20.6 mm (max 106). The one
 /// closed-loop contact (trial 8, reproducible with --only-trial 8) touched post_right's exit
 /// edge at arc length 0.38 m near the end of the path, where the planned clearance was the
-/// 10 mm margin and the sensed shape is off by up to ~14 mm on this wire; with --margin 0.015
-/// that trial passes.
+/// 10 mm margin and the sensed shape is off by up to ~14 mm on this wire. With --margin 0.015
+/// (closed loop only, 20 trials, 1780 s) trial 8 passes but trial 16 touches post_left: 19/20
+/// again, 16 reached, path shape error 4.93 ± 3.39 mm (max 23.7).
 #include <wire_msgs/msg/EventPubSubTypes.h>
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
