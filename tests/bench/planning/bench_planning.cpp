@@ -111,8 +111,8 @@ BENCHMARK_CAPTURE(run, narrow3mm_loaded_RRTstar, std::string("narrow_passage"), 
                   std::string("nitinol-3mm-820"))
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
-BENCHMARK_CAPTURE(run, narrow3mm15_loaded_RRTstar, std::string("narrow_passage"), std::string("RRTstar_loaded"),
-                  std::string("nitinol-3mm-820"), 0.015)
+BENCHMARK_CAPTURE(run, narrow3mm15_loaded_RRTstar, std::string("narrow_passage"),
+                  std::string("RRTstar_loaded"), std::string("nitinol-3mm-820"), 0.015)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(run, open_RRTstar, std::string("open"), std::string("RRTstar"))
