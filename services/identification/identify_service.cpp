@@ -322,6 +322,7 @@ void IdentifyService::on_state(const wire_msgs::msg::WireState& m) {
 
 void IdentifyService::on_command(const wire_msgs::msg::ServiceCommand& c) {
   if (c.target() != name() && c.target() != "*") return;
+  if (!request_log_.admit(c, *reply_pub_)) return;
   Command cmd{c.request_id(), c.client(), c.verb()};
   if (cmd.verb == "reset") {
     {
@@ -358,6 +359,7 @@ void IdentifyService::reply(const Command& c, bool ok, const std::string& messag
   r.service(name());
   r.ok(ok);
   r.message(message);
+  request_log_.record(r);
   reply_pub_->publish(r);
   spdlog::info("{}: {} from {} -> {}", name(), c.verb, c.client, ok ? "ok" : "refused");
 }

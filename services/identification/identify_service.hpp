@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/request_log.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/identification/estimator.hpp"
 #include "ftwire/service/service.hpp"
@@ -108,6 +109,7 @@ class IdentifyService final : public service::Service {
   std::unique_ptr<identification::Estimator> estimator_;  ///< worker only (after start)
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireParamsPubSubType>> params_pub_;  ///< worker only
   std::unique_ptr<dds::Publisher<wire_msgs::msg::ServiceReplyPubSubType>> reply_pub_;
+  dds::RequestLog<wire_msgs::msg::ServiceReply> request_log_;  ///< a resent command runs once
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>> arm_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>> state_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ServiceCommandPubSubType>> command_sub_;

@@ -181,6 +181,7 @@ void SensingService::on_raw(const geometry_msgs::msg::WrenchStamped& m) {
 
 void SensingService::on_command(const wire_msgs::msg::ServiceCommand& c) {
   if (c.target() != name() && c.target() != "*") return;
+  if (!request_log_.admit(c, *reply_pub_)) return;
   Command cmd{c.request_id(), c.client(), c.verb(), c.argument()};
   if (cmd.verb == "tare") {
     std::lock_guard lock(inbox_mutex_);
@@ -233,6 +234,7 @@ void SensingService::reply(const Command& c, bool ok, const std::string& message
   r.service(name());
   r.ok(ok);
   r.message(message);
+  request_log_.record(r);
   reply_pub_->publish(r);
   spdlog::info("{}: {} from {} -> {}: {}", name(), c.verb, c.client, ok ? "ok" : "refused", message);
 }

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/request_log.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/sensing/ft_driver.hpp"
 #include "ftwire/sensing/netft_driver.hpp"
@@ -88,6 +89,7 @@ class SensingService final : public service::Service {
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireStatePubSubType>> state_pub_;
   std::unique_ptr<dds::Publisher<wire_msgs::msg::EventPubSubType>> event_pub_;
   std::unique_ptr<dds::Publisher<wire_msgs::msg::ServiceReplyPubSubType>> reply_pub_;
+  dds::RequestLog<wire_msgs::msg::ServiceReply> request_log_;  ///< a resent command runs once
   std::unique_ptr<dds::Subscriber<geometry_msgs::msg::WrenchStampedPubSubType>> raw_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>> arm_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ServiceCommandPubSubType>> command_sub_;

@@ -99,6 +99,7 @@ void SimService::on_command(const wire_msgs::msg::GripperCommand& c) {
 
 void SimService::on_service_command(const wire_msgs::msg::ServiceCommand& c) {
   if (c.target() != name() && c.target() != "*") return;
+  if (!request_log_.admit(c, *replies_)) return;
   if (c.verb() == "step" && mode_ == Mode::kLockstep) {
     std::lock_guard lock(mutex_);
     pending_steps_.push_back(c);
@@ -117,6 +118,11 @@ void SimService::on_service_command(const wire_msgs::msg::ServiceCommand& c) {
     r.ok(false);
     r.message("unknown verb '" + c.verb() + "'" + (c.verb() == "step" ? " (not in lockstep mode)" : ""));
   }
+  answer(r);
+}
+
+void SimService::answer(const wire_msgs::msg::ServiceReply& r) {
+  request_log_.record(r);
   replies_->publish(r);
 }
 
@@ -161,7 +167,7 @@ void SimService::run() {
         r.service(name());
         r.ok(n >= 0);
         r.message(n >= 0 ? std::to_string(world_->time_ns()) : "step: argument must be a tick count");
-        replies_->publish(r);
+        answer(r);
       }
       lock.lock();
     }

@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/request_log.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/service/service.hpp"
 #include "ftwire/sim/world.hpp"
@@ -47,6 +48,7 @@ class SimService : public service::Service {
   void publish_outputs();
   void on_command(const wire_msgs::msg::GripperCommand& c);
   void on_service_command(const wire_msgs::msg::ServiceCommand& c);
+  void answer(const wire_msgs::msg::ServiceReply& r);  ///< records the reply for resends, publishes it
 
   sim::WorldConfig world_config_;
   Mode mode_ = Mode::kRealtime;
@@ -63,6 +65,7 @@ class SimService : public service::Service {
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireTruthPubSubType>> truth_;
   std::unique_ptr<dds::Publisher<wire_msgs::msg::EventPubSubType>> events_;
   std::unique_ptr<dds::Publisher<wire_msgs::msg::ServiceReplyPubSubType>> replies_;
+  dds::RequestLog<wire_msgs::msg::ServiceReply> request_log_;  ///< a resent `step` runs once
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::GripperCommandPubSubType>> commands_in_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ScenePubSubType>> scene_in_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ServiceCommandPubSubType>> service_in_;

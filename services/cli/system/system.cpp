@@ -362,6 +362,10 @@ std::string System::command(const std::string& target, const std::string& verb, 
         participant_, topics::kServiceCommand, topics::kServiceReply, client_ + "-cmd");
     if (!commander_->wait_for_peer(10s))
       throw Abort("no service answered commands on DDS domain " + std::to_string(domain_));
+    // Several services read commands: the first match says nothing about the target's, and a
+    // reply written before the target's reply writer matched us is lost. The services keep a
+    // RequestLog, so a resend runs once and is answered again.
+    commander_->set_resend_interval(500ms);
   }
   check();
   wire_msgs::msg::ServiceCommand c;

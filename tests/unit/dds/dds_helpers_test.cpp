@@ -14,6 +14,7 @@
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/health.hpp"
 #include "ftwire/dds/qos.hpp"
+#include "ftwire/dds/request_log.hpp"
 #include "ftwire/dds/request_reply.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -233,6 +234,80 @@ TEST(RequestReply, RepliesAreMatchedByRequestIdAndTimeoutsAreReported) {
   EXPECT_FALSE(req.call(silent, 300ms).has_value());
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 3s) << "timeout not honoured";
   EXPECT_EQ(served.load(), 3);
+}
+
+TEST(RequestReply, AResentRequestRunsOnceAndALostReplyIsAnsweredAgain) {
+  using Cmd = wire_msgs::msg::ServiceCommandPubSubType;
+  using Rep = wire_msgs::msg::ServiceReplyPubSubType;
+  auto server_p = make(test::domain::kDdsUnitResend, "server");
+  auto client_p = make(test::domain::kDdsUnitResend, "client");
+  Publisher<Rep> replies(server_p, topics::kServiceReply, Role::kReliable);
+  RequestLog<wire_msgs::msg::ServiceReply> log;
+  std::atomic<int> runs{0};
+  std::atomic<int> arrivals{0};
+  Subscriber<Cmd> requests(server_p, topics::kServiceCommand, Role::kReliable,
+                           [&](const wire_msgs::msg::ServiceCommand& c, const SampleMeta&) {
+                             ++arrivals;
+                             if (!log.admit(c, replies)) return;
+                             const int run = ++runs;
+                             wire_msgs::msg::ServiceReply r;
+                             r.request_id(c.request_id());
+                             r.client(c.client());
+                             r.ok(true);
+                             r.message("run " + std::to_string(run));
+                             log.record(r);
+                             // The first reply is lost, as when the client's reader is not matched yet.
+                             if (run > 1) replies.publish(r);
+                           });
+  Requester<Cmd, Rep> req(client_p, topics::kServiceCommand, topics::kServiceReply, "test");
+  ASSERT_TRUE(req.wait_for_peer(10s));
+  ASSERT_TRUE(replies.wait_for_readers(1, 10s));
+  wire_msgs::msg::ServiceCommand c;
+  c.verb("step");
+  EXPECT_FALSE(req.call(c, 400ms).has_value()) << "without a resend the lost reply must time out";
+  EXPECT_EQ(arrivals.load(), 1);
+
+  req.set_resend_interval(100ms);
+  runs = 0;
+  arrivals = 0;  // the next call has a new request id: the log has not seen it
+  const auto r = req.call(c, 5s);
+  ASSERT_TRUE(r.has_value()) << "the resend must be answered from the log";
+  EXPECT_EQ(r->message(), "run 1") << "the answer is the first run's reply";
+  EXPECT_EQ(runs.load(), 1) << "a resent request must not run again";
+  EXPECT_GE(arrivals.load(), 2);
+
+  // A second call is a new request (new id): it runs.
+  const auto r2 = req.call(c, 5s);
+  ASSERT_TRUE(r2.has_value());
+  EXPECT_EQ(runs.load(), 2);
+}
+
+TEST(RequestLog, ForgetsTheOldestBeyondItsCapacityAndDropsARepeatStillRunning) {
+  struct Req {
+    std::string c;
+    std::uint64_t id;
+    const std::string& client() const { return c; }
+    std::uint64_t request_id() const { return id; }
+  };
+  struct Writer {
+    std::vector<wire_msgs::msg::ServiceReply> sent;
+    void publish(const wire_msgs::msg::ServiceReply& r) { sent.push_back(r); }
+  } w;
+  RequestLog<wire_msgs::msg::ServiceReply> log(2);
+  EXPECT_TRUE(log.admit(Req{"a", 1}, w));
+  EXPECT_FALSE(log.admit(Req{"a", 1}, w)) << "still running: dropped";
+  EXPECT_TRUE(w.sent.empty()) << "no reply yet to send again";
+  EXPECT_TRUE(log.admit(Req{"b", 1}, w)) << "same id, other client: a new request";
+  wire_msgs::msg::ServiceReply r;
+  r.client("a");
+  r.request_id(1);
+  r.message("done");
+  log.record(r);
+  EXPECT_FALSE(log.admit(Req{"a", 1}, w));
+  ASSERT_EQ(w.sent.size(), 1U);
+  EXPECT_EQ(w.sent[0].message(), "done");
+  EXPECT_TRUE(log.admit(Req{"a", 2}, w));  // evicts ("a", 1)
+  EXPECT_TRUE(log.admit(Req{"a", 1}, w)) << "forgotten beyond the capacity";
 }
 
 TEST(Health, PublishesRatesMemoryAndStateAndAFinalStoppingReport) {

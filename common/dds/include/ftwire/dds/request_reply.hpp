@@ -1,6 +1,8 @@
 #pragma once
 /// @file Request/reply over two topics, keyed by (client, request_id). The request type must
-/// have `request_id()` and `client()` fields; the reply echoes both.
+/// have `request_id()` and `client()` fields; the reply echoes both. With a resend interval the
+/// request is sent again (same id) until a reply comes: the server side of that is RequestLog.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -44,17 +46,26 @@ class Requester {
       std::lock_guard lock(mutex_);
       pending_[id] = Pending{accept, observer, std::nullopt};
     }
-    if (!writer_.publish(request)) {
-      std::lock_guard lock(mutex_);
-      pending_.erase(id);
-      return std::nullopt;
-    }
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
     std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, timeout, [&] { return pending_[id].reply.has_value(); });
+    for (;;) {
+      lock.unlock();
+      const bool sent = writer_.publish(request);
+      lock.lock();
+      if (!sent) break;
+      auto until = deadline;
+      if (resend_.count() > 0) until = std::min(deadline, std::chrono::steady_clock::now() + resend_);
+      if (cv_.wait_until(lock, until, [&] { return pending_[id].reply.has_value(); })) break;
+      if (std::chrono::steady_clock::now() >= deadline) break;
+    }
     auto reply = pending_[id].reply;
     pending_.erase(id);
     return reply;
   }
+
+  /// Sends a request again, with the same id, every `interval` without a reply (0: never). Only
+  /// for servers that keep a RequestLog, or whose requests are idempotent.
+  void set_resend_interval(std::chrono::milliseconds interval) { resend_ = interval; }
 
   /// Waits until the request and reply topics are matched with a peer.
   bool wait_for_peer(std::chrono::milliseconds timeout) const {
@@ -86,6 +97,7 @@ class Requester {
   std::condition_variable cv_;
   std::map<std::uint64_t, Pending> pending_;
   std::atomic<std::uint64_t> next_id_{1};
+  std::chrono::milliseconds resend_{0};
   Subscriber<RepPST> reader_;  // last: its callback uses the members above
 };
 

@@ -6,6 +6,7 @@ namespace ftwire::test::domain {
 inline constexpr int kDdsUnit = 101;             ///< tests/unit/dds (in-process)
 inline constexpr int kDdsUnitLatched = 102;      ///< tests/unit/dds latched/command QoS
 inline constexpr int kDdsUnitRequest = 103;      ///< tests/unit/dds request/reply
+inline constexpr int kDdsUnitResend = 104;       ///< tests/unit/dds resent requests and RequestLog
 inline constexpr int kRoundTrip = 110;           ///< tests/integration/dds every-message round trip
 inline constexpr int kServiceBase = 111;         ///< tests/integration/dds service base process
 inline constexpr int kSim = 120;                 ///< tests/integration/sim
