@@ -13,4 +13,5 @@ ftwire_add_library(control
     src/driver.cpp
     src/runner.cpp
     src/experiment_pairs.cpp
-  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen)
+    src/forward_model.cpp
+  DEPS ftwire::rod ftwire::sim ftwire::geometry Eigen3::Eigen)

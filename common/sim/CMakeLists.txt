@@ -2,7 +2,7 @@
 file(GLOB FTWIRE_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 ftwire_add_library(sim
   SOURCES ${FTWIRE_SIM_SOURCES}
-  DEPS ftwire::geometry Eigen3::Eigen
+  DEPS ftwire::geometry ftwire::rod Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)
 # Obstacle contact needs common/collision; without it the World ignores scenes (and says so).
 if(TARGET ftwire::collision)

@@ -23,7 +23,10 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "angular_speed",
                 "wire_c",
                 "wire_length",
-                "require_converged_params"});
+                "require_converged_params",
+                "model",
+                "line_density_kg_m",
+                "gravity_world"});
   ArmConfig c;
   auto& k = c.controller;
   k.gain = s.number("gain", k.gain, 1e-6, 1.999);
@@ -63,6 +66,18 @@ ArmConfig read_arm_config(const config::Config& s) {
   c.wire.L = s.number("wire_length", c.wire.L, 1e-3, 100.0);
   if (auto e = c.wire.validate()) throw s.error("wire_c", *e);
   c.require_converged_params = s.get<bool>("require_converged_params", c.require_converged_params);
+  const auto model = s.get<std::string>("model", "rod");
+  if (model != "rod" && model != "loaded")
+    throw s.error("model", "must be 'rod' or 'loaded' (got '" + model + "')");
+  c.line_density_kg_m = s.number("line_density_kg_m", 0.0, 0.0, 1e3);
+  if (model == "loaded" && !(c.line_density_kg_m > 0.0))
+    throw s.error("line_density_kg_m", "must be > 0 (kg/m) with model 'loaded'");
+  if (model == "rod") c.line_density_kg_m = 0.0;
+  const auto g =
+      s.numbers("gravity_world", 3, {c.gravity_world.x(), c.gravity_world.y(), c.gravity_world.z()});
+  c.gravity_world = control::Vec3(g[0], g[1], g[2]);
+  if (!c.gravity_world.allFinite() || c.gravity_world.norm() > 1e3)
+    throw s.error("gravity_world", "must be finite, |g| <= 1000 m/s²");
   if (auto e = k.validate()) throw s.error("gain", *e);
   return c;
 }

@@ -18,6 +18,11 @@ struct ArmConfig {
   /// Adopt only WireParams flagged converged: an unconverged estimate (few samples, a parameter
   /// at its bound, two updates that disagree) would drive the arm with a wrong model.
   bool require_converged_params = true;
+  /// The controller's model: weightless (`model: rod`, line_density_kg_m = 0) or gravity-loaded
+  /// (`model: loaded`): ρA (kg/m) and g in the world (m/s²); g in the base wire frame is taken
+  /// from ArmState.base_world at the start of each task.
+  double line_density_kg_m = 0.0;
+  control::Vec3 gravity_world{0.0, 0.0, -9.80665};
 };
 
 /// Reads and checks the section; throws config::ConfigError naming the key and the file.

@@ -289,7 +289,20 @@ void ArmService::run_task(const Request& r) {
     model = params_;
     fb = wait_feedback(lock, r);
   }
-  control::TaskController ctl(model, cfg_.controller);
+  // The loaded model sees the weight in the base wire frame: g from the base gripper's world
+  // orientation, fixed for the task (the base gripper does not move during one).
+  control::ControllerConfig controller = cfg_.controller;
+  std::string loading_error;
+  if (cfg_.line_density_kg_m > 0.0) {
+    const auto st = driver_->state();
+    if (st && st->base_R_world) {
+      controller.loading.line_density_kg_m = cfg_.line_density_kg_m;
+      controller.loading.gravity_base = st->base_R_world->transpose() * cfg_.gravity_world;
+    } else {
+      loading_error = "model 'loaded' needs the base gripper's orientation (ArmState.base_world)";
+    }
+  }
+  control::TaskController ctl(model, controller);
   double error_now = NAN;
   int step = 0;
   int waypoint = 0;
@@ -310,6 +323,10 @@ void ArmService::run_task(const Request& r) {
   };
   if (auto* v = std::get_if<Verdict>(&fb)) {
     end_on(*v);
+    return;
+  }
+  if (!loading_error.empty()) {
+    end(S::REJECTED, "bad input: " + loading_error, false);
     return;
   }
   control::Vec6 a = std::get<control::Vec6>(fb);

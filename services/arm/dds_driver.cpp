@@ -1,5 +1,7 @@
 #include "dds_driver.hpp"
 
+#include <cmath>
+
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -20,6 +22,10 @@ DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant,
                 s.moving = m.moving();
                 s.last_command_id = m.last_command_id();
                 s.status = m.status();
+                const auto& q = m.base_world().orientation();
+                const double qn = std::sqrt(q.w() * q.w() + q.x() * q.x() + q.y() * q.y() + q.z() * q.z());
+                if (std::isfinite(qn) && std::abs(qn - 1.0) < 1e-3)
+                  s.base_R_world = dds::from_msg(m.base_world()).linear();
                 {
                   std::lock_guard lock(mutex_);
                   state_ = s;

@@ -38,6 +38,16 @@ std::optional<std::string> ControllerConfig::validate() const {
   if (open_loop_points < 2) {
     return "open-loop points must be >= 2 (got " + std::to_string(open_loop_points) + ")";
   }
+  return loading.validate();
+}
+
+std::optional<std::string> Loading::validate() const {
+  if (!(std::isfinite(line_density_kg_m) && line_density_kg_m >= 0.0)) {
+    return "line density must be >= 0 kg/m (got " + num(line_density_kg_m) + ")";
+  }
+  if (!gravity_base.allFinite() || gravity_base.norm() > 1e3) {
+    return "gravity must be finite with |g| <= 1000 m/s²";
+  }
   return std::nullopt;
 }
 

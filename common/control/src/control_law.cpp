@@ -2,14 +2,14 @@
 
 #include <cmath>
 
+#include "ftwire/control/forward_model.hpp"
 #include "ftwire/control/step_limits.hpp"
 #include "ftwire/geometry/se3.hpp"
-#include "ftwire/rod/forward.hpp"
 
 namespace ftwire::control {
 
 Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_target, double gain,
-                  const StepLimits& limits) {
+                  const StepLimits& limits, const Loading& load) {
   Step s;
   if (!a_meas.allFinite()) {
     s.error = "measured wire state is not finite";
@@ -23,12 +23,7 @@ Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_ta
     s.error = "gain must be > 0";
     return s;
   }
-  rod::ForwardOptions fo;
-  fo.points = 2;
-  fo.jacobian = true;
-  fo.stability = false;
-  fo.self_intersection = false;
-  const rod::ForwardResult fr = rod::forward(p, a_meas, fo);
+  const ModelPoint fr = evaluate_model(p, load, a_meas, true, false);
   if (!fr.ok) {
     s.error = "forward model failed at the measured state: " + fr.error;
     return s;

@@ -54,7 +54,7 @@ std::optional<std::string> TaskController::start(const TaskSpec& task, const Pos
       states = straight_line(a0, task.goal, effective_.open_loop_points);
       states.erase(states.begin());  // the start itself: the gripper is there already
     }
-    open_loop_ = plan_open_loop(model_, b0, a0, states, effective_.check_stability);
+    open_loop_ = plan_open_loop(model_, b0, a0, states, effective_.check_stability, effective_.loading);
     if (!open_loop_.ok) return "open loop: " + open_loop_.error;
   }
   last_ = Decision{};
@@ -115,7 +115,7 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
     d.detail = buf;
     return finish(d);
   }
-  const Step s = compute_step(model_, a, target, effective_.gain, effective_.limits);
+  const Step s = compute_step(model_, a, target, effective_.gain, effective_.limits, effective_.loading);
   if (!s.ok) {
     d.action = Action::kFailed;
     d.reason = StopReason::kModel;
@@ -126,7 +126,8 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
   d.scale = s.scale;
   d.target = next_pose(commanded_, s.twist);
   Verdict v = check_workspace(effective_.workspace, d.target);
-  if (v.ok() && effective_.check_stability) v = check_predicted_stability(model_, s, effective_.prediction);
+  if (v.ok() && effective_.check_stability)
+    v = check_predicted_stability(model_, s, effective_.prediction, effective_.loading);
   if (!v.ok()) {
     d.action = Action::kStopped;
     d.reason = v.reason;

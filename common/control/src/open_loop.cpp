@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "ftwire/rod/forward.hpp"
+#include "ftwire/control/forward_model.hpp"
 
 namespace ftwire::control {
 
@@ -18,25 +18,22 @@ std::vector<Vec6> straight_line(const Vec6& a0, const Vec6& a1, int n) {
 }
 
 OpenLoopPlan plan_open_loop(const rod::WireParams& p, const Pose& b0, const Vec6& a0,
-                            const std::vector<Vec6>& states, bool check_stability) {
+                            const std::vector<Vec6>& states, bool check_stability, const Loading& load) {
   OpenLoopPlan plan;
   if (states.empty()) {
     plan.error = "open loop needs at least one state";
     return plan;
   }
-  rod::ForwardOptions fo;
-  fo.points = 2;
-  fo.jacobian = check_stability;
-  fo.stability = check_stability;
-  fo.self_intersection = false;
-  const rod::ForwardResult f0 = rod::forward(p, a0, fo);
+  // The same evaluation as the states' (its discretisation can depend on the flags), so that
+  // b_k = Γ(a_k) exactly on the exact model.
+  const ModelPoint f0 = evaluate_model(p, load, a0, check_stability, check_stability);
   if (!f0.ok) {
     plan.error = "forward model failed at the start state: " + f0.error;
     return plan;
   }
   const Pose anchor = b0 * f0.tip.inverse();
   for (std::size_t k = 0; k < states.size(); ++k) {
-    const rod::ForwardResult fr = rod::forward(p, states[k], fo);
+    const ModelPoint fr = evaluate_model(p, load, states[k], check_stability, check_stability);
     if (!fr.ok) {
       plan.error = "state " + std::to_string(k) + ": forward model failed: " + fr.error;
       return plan;

@@ -2,9 +2,8 @@
 
 #include <cstdio>
 
+#include "ftwire/control/forward_model.hpp"
 #include "ftwire/geometry/se3.hpp"
-#include "ftwire/rod/forward.hpp"
-#include "ftwire/rod/shooting.hpp"
 
 namespace ftwire::control {
 
@@ -59,28 +58,24 @@ Verdict check_workspace(const WorkspaceBox& box, const Pose& target) {
   return {};
 }
 
-Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how) {
+Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how,
+                                  const Loading& load) {
   Vec6 a = step.predicted_a;
   if (how == Prediction::kShoot) {
     const Pose target = step.model_pose * geometry::exp_se3(step.twist);
-    const rod::ShootResult sr = rod::shoot(p, target, step.predicted_a);
-    if (!sr.converged) {
-      return {StopReason::kUnstable, "no model equilibrium at the step's target (" + sr.error + ")"};
-    }
-    a = sr.a;
+    std::string why;
+    const auto eq = model_equilibrium(p, load, target, step.predicted_a, &why);
+    if (!eq) return {StopReason::kUnstable, "no model equilibrium at the step's target (" + why + ")"};
+    a = *eq;
   }
-  rod::ForwardOptions fo;
-  fo.points = 2;
-  fo.stability = true;
-  fo.self_intersection = false;
-  const rod::ForwardResult fr = rod::forward(p, a, fo);
+  const ModelPoint fr = evaluate_model(p, load, a, true, true);
   if (!fr.ok) return {StopReason::kUnstable, "model fails at the predicted state: " + fr.error};
   if (fr.singular) return {StopReason::kUnstable, "predicted state is in the singular set"};
   if (!fr.stable) {
     char buf[160];
     std::snprintf(buf, sizeof buf,
-                  "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)",
-                  fr.conjugate_points.empty() ? 0.0 : fr.conjugate_points.front(), p.L);
+                  "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)", fr.conjugate_t,
+                  p.L);
     return {StopReason::kUnstable, buf};
   }
   return {};

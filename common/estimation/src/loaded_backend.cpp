@@ -5,18 +5,12 @@
 
 #include "ftwire/rod/forward.hpp"
 #include "ftwire/rod/stability.hpp"
+#include "ftwire/sim/wire_from_params.hpp"
 
 namespace ftwire::estimation {
 
 sim::Wire LoadedBackend::to_wire(const rod::WireParams& p, double rho_a) {
-  sim::Wire w;
-  w.c = p.c;
-  w.L = p.L;
-  w.rho_a = rho_a;
-  w.u_rest = p.u_rest;
-  // integrate_rod does not use the radius (collision only); it only has to pass Wire::validate.
-  w.radius = (p.radius > 0.0 && p.radius < 0.1 * p.L) ? p.radius : 0.01 * p.L;
-  return w;
+  return sim::wire_from_params(p, rho_a);
 }
 
 LoadedBackend::LoadedBackend(const rod::WireParams& params, const ShapeOptions& options)

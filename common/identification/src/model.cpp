@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/sim/wire_from_params.hpp"
 
 namespace ftwire::identification {
 
@@ -27,11 +28,7 @@ bool evaluate_model(const rod::WireParams& p, const CostOptions& opt, const Vec6
     }
     return true;
   }
-  sim::Wire w;
-  w.c = p.c;
-  w.L = p.L;
-  w.rho_a = opt.gravity.line_density_kg_m;
-  w.u_rest = p.u_rest;
+  const sim::Wire w = sim::wire_from_params(p, opt.gravity.line_density_kg_m);
   sim::RodOptions ro;
   ro.steps = opt.gravity.steps;
   ro.points = 0;

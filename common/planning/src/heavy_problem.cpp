@@ -3,6 +3,7 @@
 #include "ftwire/planning/model.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/sim/equilibrium.hpp"
+#include "ftwire/sim/wire_from_params.hpp"
 
 namespace ftwire::planning {
 
@@ -35,12 +36,7 @@ HeavyProblem heavy_problem(const Problem& problem, double line_density_kg_m, con
     h.error = "line density must be >= 0 (kg/m) and gravity finite (m/s²)";
     return h;
   }
-  sim::Wire w;
-  w.c = problem.wire.c;
-  w.L = problem.wire.L;
-  w.radius = problem.wire.radius;
-  w.u_rest = problem.wire.u_rest;
-  w.rho_a = line_density_kg_m;
+  const sim::Wire w = sim::wire_from_params(problem.wire, line_density_kg_m);
   if (auto e = w.validate()) {
     h.error = *e;
     return h;

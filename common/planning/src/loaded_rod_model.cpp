@@ -10,6 +10,7 @@
 #include "ftwire/rod/self_intersection.hpp"
 #include "ftwire/rod/stability.hpp"
 #include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/sim/wire_from_params.hpp"
 
 namespace ftwire::planning {
 namespace {
@@ -22,11 +23,7 @@ class LoadedRodModel final : public WireModel {
       throw std::invalid_argument("loaded model: line density must be >= 0 (kg/m)");
     if (!gravity_base.allFinite()) throw std::invalid_argument("loaded model: gravity must be finite (m/s²)");
     if (points < 2) throw std::invalid_argument("loaded model: points must be >= 2");
-    wire_.c = p.c;
-    wire_.L = p.L;
-    wire_.rho_a = rho_a;
-    wire_.u_rest = p.u_rest;
-    wire_.radius = p.radius;
+    wire_ = sim::wire_from_params(p, rho_a);
     if (auto e = wire_.validate()) throw std::invalid_argument("loaded model: " + *e);
     weightless_ = rho_a == 0.0 || gravity_base.squaredNorm() == 0.0;
   }

@@ -73,6 +73,7 @@ struct ControlOptions {
   /// Simulator arm noise model: pose_field (the default: repeatable, smooth in the pose, as a
   /// real arm's calibration error) or per_command (a fresh draw for every command).
   std::string noise_model = "pose_field";
+  std::string arm_model = "loaded";  ///< ftwire-arm's controller model: rod (weightless) or loaded
   bool no_gate = false;
   double max_closed_noise_mm = 6.0;  ///< target: closed loop with noise, mean shape error
   double min_ratio = 1.8;            ///< target: open / closed with noise, mean shape error
@@ -159,6 +160,7 @@ void ControlExperiment::run_condition(bool noise, const std::vector<Pair>& pairs
     cfg.arm_position_noise = noise ? 0.010 : 0.0;
     cfg.arm_rotation_noise_deg = noise ? 3.0 : 0.0;
     cfg.arm_noise_model = opt_.noise_model;
+    cfg.arm_loaded_model = opt_.arm_model == "loaded";
     cfg.shape_collision_detector = false;
     char arm[160];
     std::snprintf(arm, sizeof arm, "{samples: %d, tolerance: %g, gain: %g, max_steps: %d}", opt_.samples,
@@ -323,6 +325,7 @@ int ControlExperiment::run() {
                 {"samples", opt_.samples},
                 {"max_steps", opt_.max_steps}}},
               {"arm_noise", {{"position_m", 0.010}, {"rotation_deg", 3.0}, {"model", opt_.noise_model}}},
+              {"arm_model", opt_.arm_model},
               {"systems", systems_},
               {"conditions", conditions},
               {"targets", {{"max_closed_noise_mm", opt_.max_closed_noise_mm}, {"min_ratio", opt_.min_ratio}}},
@@ -357,6 +360,8 @@ FTWIRE_EXPERIMENT("control", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--noise", o->noise, "arm noise conditions")->check(CLI::IsMember({"both", "on", "off"}));
   app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
       ->check(CLI::IsMember({"pose_field", "per_command"}));
+  app.add_option("--arm-model", o->arm_model, "ftwire-arm's wire model (J, open loop, stability)")
+      ->check(CLI::IsMember({"loaded", "rod"}));
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every condition ran (targets not checked)");
   app.add_option("--max-closed-noise-mm", o->max_closed_noise_mm,
                  "target: closed loop with noise, mean (mm)");

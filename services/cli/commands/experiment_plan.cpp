@@ -99,6 +99,7 @@ struct PlanExpOptions {
   /// Simulator arm noise model: pose_field (default; repeatable, smooth in the pose, as a real
   /// arm's calibration error) or per_command (a fresh draw for every command).
   std::string noise_model = "pose_field";
+  std::string arm_model = "loaded";  ///< ftwire-arm's controller model: rod (weightless) or loaded
   /// Wire model of ftwire-plan: loaded (gravity-loaded rod; the 2 mm wire sags ≈ 25 mm, more
   /// than the 5 mm margin) or rod (weightless).
   std::string planner_model = "loaded";
@@ -196,6 +197,7 @@ void PlanExperiment::run_trial(PlanTrial& t) {
     cfg.arm_position_noise = opt_.noise ? 0.010 : 0.0;
     cfg.arm_rotation_noise_deg = opt_.noise ? 3.0 : 0.0;
     cfg.arm_noise_model = opt_.noise_model;
+    cfg.arm_loaded_model = opt_.arm_model == "loaded";
     cfg.shape_collision_detector = false;
     cfg.services = {"ftwire-sim", "ftwire-sensing", "ftwire-shape", "ftwire-arm", "ftwire-plan"};
     const std::string c = vec_yaml(w.c);
@@ -422,6 +424,7 @@ int PlanExperiment::run() {
                 {"rotation_deg", opt_.noise ? 3.0 : 0.0},
                 {"model", opt_.noise_model}}},
               {"planner_model", opt_.planner_model},
+              {"arm_model", opt_.arm_model},
               {"margin_m", problem_.config.collision_margin},
               {"tolerance", opt_.tolerance},
               {"waypoint_tolerance", opt_.waypoint_tolerance},
@@ -456,6 +459,8 @@ FTWIRE_EXPERIMENT("plan", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--time-limit", o->time_limit, "planning time limit, s")->check(CLI::Range(0.1, 600.0));
   app.add_option("--noise-model", o->noise_model, "simulator arm noise model")
       ->check(CLI::IsMember({"pose_field", "per_command"}));
+  app.add_option("--arm-model", o->arm_model, "ftwire-arm's wire model (J, open loop, stability)")
+      ->check(CLI::IsMember({"loaded", "rod"}));
   app.add_option("--only-trial", o->only_trial, "run only trial K (1-based, its seed as in the full run)")
       ->check(CLI::Range(1, 1000));
   app.add_option("--margin", o->margin, "planner's collision margin, m (replaces the scene's)")

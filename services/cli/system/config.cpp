@@ -73,7 +73,13 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
                             : "")
        << (c.identify_round ? ", round: true}\n" : "}\n");
   }
-  os << "ftwire-arm: " << c.arm_section << "\n";
+  std::string arm = c.arm_section;
+  if (c.gravity_models && c.arm_loaded_model && !arm.empty() && arm.back() == '}') {
+    arm.pop_back();
+    arm += std::string(arm.find_first_not_of("{ ") == std::string::npos ? "" : ", ") +
+           "model: loaded, line_density_kg_m: " + std::to_string(w.rho_a) + "}";
+  }
+  os << "ftwire-arm: " << arm << "\n";
   if (has("ftwire-plan")) os << "ftwire-plan: " << c.plan_section << "\n";
   return os.str();
 }

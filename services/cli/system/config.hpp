@@ -38,6 +38,11 @@ struct SystemConfig {
   /// uses the loaded backend. Measured (identification_study): ≤ 2.4 % on the four Nitinol
   /// presets after 10 samples, against 3–16 % for the gravity-free absolute cost.
   bool gravity_models = true;
+  /// With gravity_models: ftwire-arm's controller uses the gravity-loaded model too (J(ã), the
+  /// open loop's poses and the stability check; `model: loaded` with the wire's line density).
+  /// The weightless J maps a step in A to a twist that is off by about the step itself on the
+  /// 3 mm wire (control_forward_model_test), which the feedback then has to correct.
+  bool arm_loaded_model = true;
   bool identify_round = false;
   /// `ftwire-arm:` section as a YAML flow mapping.
   std::string arm_section = "{samples: 10, tolerance: 0.05}";

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "ftwire/control/forward_model.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/request_reply.hpp"
 #include "ftwire/dds/time.hpp"
@@ -46,20 +47,22 @@ const Vec6 kStart = from_hat(0.2, 1.0, -0.5, 1.0, 3.0, -2.0);
 const Vec6 kGoal = from_hat(-0.5, 0.5, 0.5, -2.0, 4.0, 1.0);  // straight line from kStart stable
 
 /// The simulator: executes a command after `motion` (moving = true meanwhile), the wire follows
-/// by shooting from the previous equilibrium. WireState at 100 Hz, ArmState at 50 Hz.
+/// by shooting from the previous equilibrium. WireState at 100 Hz, ArmState at 50 Hz. With an
+/// active `load` the wire is the gravity-loaded rod, and ArmState carries the base gripper's
+/// world orientation (identity: g_base = g_world) when `report_base` is set.
 class Sim {
  public:
-  explicit Sim(std::shared_ptr<dds::Participant> p)
-      : a_(kStart),
+  explicit Sim(std::shared_ptr<dds::Participant> p, control::Loading load = {}, bool report_base = false)
+      : load_(load),
+        report_base_(report_base),
+        a_(kStart),
         arm_(p, dds::topics::kArmState, dds::Role::kSensorStream),
         wire_(p, dds::topics::kWireState, dds::Role::kSensorStream),
         events_(p, dds::topics::kEvents, dds::Role::kReliable),
         commands_(
             p, dds::topics::kGripperCommand, dds::Role::kCommand,
             [this](const wire_msgs::msg::GripperCommand& c, const dds::SampleMeta&) { on_command(c); }) {
-    rod::ForwardOptions fo;
-    fo.points = 2;
-    b_ = rod::forward(kWire, a_, fo).tip;
+    b_ = control::evaluate_model(kWire, load_, a_, false, false).tip;
     thread_ = std::thread([this] { run(); });
   }
   ~Sim() {
@@ -129,6 +132,7 @@ class Sim {
       s.moving(moving_);
       s.last_command_id(last_id_);
       s.status(status_);
+      if (report_base_) s.base_world(dds::to_msg(Pose::Identity()));
     }
     arm_.publish(s);
   }
@@ -142,11 +146,11 @@ class Sim {
       {
         std::lock_guard lock(mutex_);
         if (moving_ && now >= due_) {
-          const auto r = rod::shoot(kWire, last_target_, a_);
+          const auto r = control::model_equilibrium(kWire, load_, last_target_, a_, nullptr);
           if (refuse_) {
             status_ = "refused: out of reach: 0.81 m from the base, the wire allows 0.80 m";
-          } else if (r.converged) {
-            a_ = r.a;
+          } else if (r) {
+            a_ = *r;
             b_ = last_target_;
             status_ = "ok";
           } else {
@@ -176,6 +180,8 @@ class Sim {
     }
   }
 
+  control::Loading load_;
+  bool report_base_ = false;
   std::atomic<bool> refuse_{false};
   mutable std::mutex mutex_;
   Vec6 a_;
@@ -215,9 +221,10 @@ std::string write_config(const std::string& arm_section) {
 
 /// The service, the simulator and a client, all matched.
 struct Rig {
-  explicit Rig(const std::string& arm_section = "  stale_timeout: 0.5\n")
+  explicit Rig(const std::string& arm_section = "  stale_timeout: 0.5\n", control::Loading load = {},
+               bool report_base = false)
       : p(participant()),
-        sim(p),
+        sim(p, load, report_base),
         arm({binary("ftwire-arm"), "--config", write_config(arm_section)}),
         client(p, dds::topics::kTaskRequest, dds::topics::kTaskStatus, "arm-test", dds::Role::kCommand) {}
   /// Our endpoints matched ftwire-arm's, and a moment for its side to match ours (its status
@@ -294,6 +301,30 @@ TEST(ArmService, GotoReachesTheGoalThenStopsOnSigterm) {
 
   rig.arm.signal(SIGTERM);
   EXPECT_EQ(rig.arm.wait(10s), 0) << rig.arm.stderr_text();
+}
+
+/// A heavy wire (the 2 mm wire with 20× its weight, so that the weightless J is far off): with
+/// `model: loaded` the arm reaches the goal on the loaded plant; without the base gripper's
+/// orientation in ArmState it rejects the task instead of guessing the gravity direction.
+TEST(ArmService, LoadedModelReachesTheGoalOnAHeavyWireAndNeedsTheBaseOrientation) {
+  const control::Loading load{0.5, geometry::Vec3(0.0, 0.0, -9.80665)};
+  const std::string section = "  model: loaded\n  line_density_kg_m: 0.5\n";
+  {
+    Rig rig(section, load, false);
+    ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+    const auto done = run(rig.client, goto_request(kGoal));
+    ASSERT_TRUE(done) << rig.arm.stderr_text();
+    EXPECT_EQ(done->state(), S::REJECTED);
+    EXPECT_NE(done->reason().find("base gripper's orientation"), std::string::npos) << done->reason();
+    EXPECT_EQ(rig.sim.commands(), 0);
+  }
+  Rig rig(section, load, true);
+  ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+  const auto done = run(rig.client, goto_request(kGoal));
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::SUCCEEDED) << done->reason();
+  EXPECT_LT(rod::distance(kWire, rig.sim.a(), kGoal), 0.02) << "the heavy wire is at the goal";
+  std::printf("[ measured ] DDS goal reach on a heavy wire, loaded model: %u steps\n", done->step());
 }
 
 TEST(ArmService, CollisionEventMidTaskStopsAndHolds) {
@@ -388,8 +419,9 @@ TEST(ArmService, StopRequestHaltsAtOnce) {
 }
 
 TEST(ArmService, BadConfigurationIsOneLineAndExitCode2) {
-  for (const std::string section : {"  gain: -1\n", "  prediction: magic\n", "  gian: 0.3\n",
-                                    "  workspace_min: [0, 0, 0]\n  workspace_max: [0, 1, 1]\n"}) {
+  for (const std::string section :
+       {"  gain: -1\n", "  prediction: magic\n", "  gian: 0.3\n", "  model: heavy\n", "  model: loaded\n",
+        "  gravity_world: [0, 0, 1e9]\n", "  workspace_min: [0, 0, 0]\n  workspace_max: [0, 1, 1]\n"}) {
     ChildProcess p({binary("ftwire-arm"), "--config", write_config(section)});
     const auto rc = p.wait(20s);
     ASSERT_TRUE(rc) << section;

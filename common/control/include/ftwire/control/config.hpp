@@ -41,6 +41,16 @@ enum class Prediction {
   kShoot,
 };
 
+/// The weight the controller's model includes (forward_model.hpp). Inactive (the weightless
+/// Kirchhoff rod) when ρA = 0 or g = 0.
+struct Loading {
+  double line_density_kg_m = 0.0;    ///< ρA, kg/m
+  Vec3 gravity_base = Vec3::Zero();  ///< g in the base wire frame, m/s² (fixed during a task)
+  [[nodiscard]] bool active() const { return line_density_kg_m > 0.0 && gravity_base.squaredNorm() > 0.0; }
+  /// One line if ρA < 0, ρA or g not finite, or |g| > 1000 m/s².
+  [[nodiscard]] std::optional<std::string> validate() const;
+};
+
 struct ControllerConfig {
   double gain = 0.2;        ///< K in δb = K·J(ã)(a_g − ã); 0 < K < 2 (error × (1 − K) per step)
   StepLimits limits;        ///< per-step bounds on δb
@@ -52,6 +62,7 @@ struct ControllerConfig {
   bool check_stability = true;  ///< refuse a step whose predicted configuration is unstable
   Prediction prediction = Prediction::kLinear;
   int open_loop_points = 20;  ///< poses on the straight line of an open-loop task (≥ 2)
+  Loading loading;            ///< the model's weight: J, Γ, stability and the open loop use it
 
   /// One line naming the first invalid field, or nothing.
   [[nodiscard]] std::optional<std::string> validate() const;

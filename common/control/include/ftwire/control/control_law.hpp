@@ -23,9 +23,10 @@ struct Step {
 };
 
 /// One controller step from the averaged measured state a_meas towards a_target (both SI, base
-/// wire frame), with model parameters p. Does not apply b_i (see next_pose()).
+/// wire frame), with model parameters p and the model's weight `load` (forward_model.hpp; the
+/// default is the weightless rod). Does not apply b_i (see next_pose()).
 Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_target, double gain,
-                  const StepLimits& limits);
+                  const StepLimits& limits, const Loading& load = {});
 
 /// b_{i+1} = b_i · exp(δb): the commanded pose of the second gripper (base wire frame).
 Pose next_pose(const Pose& b, const Vec6& twist);

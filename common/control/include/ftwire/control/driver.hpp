@@ -15,6 +15,9 @@ struct DriverState {
   bool moving = false;                ///< the arm is executing a command
   std::uint64_t last_command_id = 0;  ///< id of the last command the arm accepted
   std::string status = "ok";          ///< "ok" or why the last command was refused
+  /// Orientation of the base gripper's wire frame in the world, if the arm reports it (the
+  /// gravity-loaded model needs g in the base wire frame: R_world_baseᵀ·g_world).
+  std::optional<geometry::Mat3> base_R_world;
 };
 
 class Driver {

@@ -21,8 +21,9 @@ struct OpenLoopPlan {
 /// Predicted poses for `states` (model p), anchored at the current pose b0 and wire state a0:
 /// b_k = b0·Γ(a0)⁻¹·Γ(a_k), the model's motion relative to where the gripper is (no jump at the
 /// start when the model's Γ(a0) is off). On the exact model b0 = Γ(a0), so b_k = Γ(a_k). With
-/// check_stability, an unstable or singular state fails the plan (nothing is executed).
+/// check_stability, an unstable or singular state fails the plan (nothing is executed). Γ is
+/// the model with weight `load` (forward_model.hpp; default weightless).
 OpenLoopPlan plan_open_loop(const rod::WireParams& p, const Pose& b0, const Vec6& a0,
-                            const std::vector<Vec6>& states, bool check_stability);
+                            const std::vector<Vec6>& states, bool check_stability, const Loading& load = {});
 
 }  // namespace ftwire::control

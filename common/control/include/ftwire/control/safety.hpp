@@ -40,7 +40,9 @@ Verdict check_workspace(const WorkspaceBox& box, const Pose& target);
 /// Stability of the configuration a step leads to (model p, measured ã, step from
 /// compute_step()): kLinear evaluates forward(step.predicted_a), kShoot the equilibrium at
 /// Γ(ã)·exp(δb) shot from step.predicted_a. Unstable, singular, or no equilibrium → kUnstable.
-Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how);
+/// The model carries the weight `load` (forward_model.hpp; default weightless).
+Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how,
+                                  const Loading& load = {});
 
 /// Staleness of a feedback stream: stale when no valid sample arrived within `timeout_s` of the
 /// last valid one, or of reset() when none has arrived since. Times in ns of one monotonic clock.
