@@ -1,5 +1,6 @@
 #include "ftwire/sensing/calibration.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -53,24 +54,85 @@ bool json_to_vec(const json& j, const char* key, Vec6& out, std::string& error) 
 
 }  // namespace
 
-std::optional<std::string> save_calibration(const LinearCalibration& cal, const std::string& path) {
+Monomials quadratic_monomials(const Vec6& w) {
+  Monomials m;
+  int k = 0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i; j < 6; ++j) m(k++) = w(i) * w(j);
+  }
+  return m;
+}
+
+namespace {
+
+json matrix_to_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Reads `key` as 6 rows of `cols` finite numbers into out (6 × cols); error names the key and row.
+bool json_to_rows(const json& j, const char* key, Eigen::Index cols, Eigen::MatrixXd& out,
+                  std::string& error) {
+  const std::string n = std::to_string(cols);
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 6) {
+    error = std::string("key '") + key + "' must be 6 rows of " + n + " numbers";
+    return false;
+  }
+  out.resize(6, cols);
+  for (std::size_t r = 0; r < 6; ++r) {
+    const json& row = j[key][r];
+    bool good = row.is_array() && row.size() == static_cast<std::size_t>(cols);
+    for (std::size_t c = 0; good && c < row.size(); ++c) {
+      good = row[c].is_number() && std::isfinite(row[c].get<double>());
+      if (good) out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c].get<double>();
+    }
+    if (!good) {
+      error = std::string("key '") + key + "[" + std::to_string(r) + "]' must be an array of " + n +
+              " finite numbers";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::optional<std::string> write_calibration(const char* type, const Mat6& gain, const Vec6& offset,
+                                             const Vec6& residual_rms, std::size_t samples, const json& extra,
+                                             const std::string& path) {
   json j;
   j["format"] = "ftwire-calibration";
   j["version"] = 1;
-  j["type"] = "linear";
+  j["type"] = type;
   j["frame"] = "wire";
   j["units"] = "N·m, N (torque first)";
-  json g = json::array();
-  for (int r = 0; r < 6; ++r) g.push_back(vec_to_json(cal.gain().row(r).transpose()));
-  j["gain"] = g;
-  j["offset"] = vec_to_json(cal.offset());
-  j["residual_rms"] = vec_to_json(cal.residual_rms);
-  j["samples"] = cal.samples;
+  j["gain"] = matrix_to_json(gain);
+  j["offset"] = vec_to_json(offset);
+  for (const auto& [k, v] : extra.items()) j[k] = v;
+  j["residual_rms"] = vec_to_json(residual_rms);
+  j["samples"] = samples;
   std::ofstream f(path);
   if (!f) return "calibration: cannot write '" + path + "'";
   f << j.dump(2) << '\n';
   if (!f) return "calibration: write to '" + path + "' failed";
   return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> save_calibration(const LinearCalibration& cal, const std::string& path) {
+  return write_calibration("linear", cal.gain(), cal.offset(), cal.residual_rms, cal.samples, json::object(),
+                           path);
+}
+
+std::optional<std::string> save_calibration(const QuadraticCalibration& cal, const std::string& path) {
+  json extra;
+  extra["quadratic"] = matrix_to_json(cal.quadratic());
+  extra["monomials"] = "w_i*w_j for i <= j: (0,0), (0,1), ..., (0,5), (1,1), ..., (5,5)";
+  return write_calibration("quadratic", cal.gain(), cal.offset(), cal.residual_rms, cal.samples, extra, path);
 }
 
 std::unique_ptr<Calibration> load_calibration(const std::string& path, std::string& error) {
@@ -101,7 +163,7 @@ std::unique_ptr<Calibration> load_calibration(const std::string& path, std::stri
     return nullptr;
   }
   const std::string type = j["type"].get<std::string>();
-  if (type != "linear") {
+  if (type != "linear" && type != "quadratic") {
     CalibrationLoader loader;
     {
       std::lock_guard lock(registry_mutex());
@@ -118,40 +180,32 @@ std::unique_ptr<Calibration> load_calibration(const std::string& path, std::stri
     return cal;
   }
   std::string e;
-  if (!j.contains("gain") || !j["gain"].is_array() || j["gain"].size() != 6) {
-    error = where + "key 'gain' must be 6 rows of 6 numbers";
-    return nullptr;
-  }
-  Mat6 G;
-  for (std::size_t r = 0; r < 6; ++r) {
-    Vec6 row;
-    json holder;
-    holder["row"] = j["gain"][r];
-    if (!json_to_vec(holder, "row", row, e)) {
-      error = where + "key 'gain[" + std::to_string(r) + "]' must be an array of 6 finite numbers";
-      return nullptr;
-    }
-    G.row(static_cast<int>(r)) = row.transpose();
-  }
+  Eigen::MatrixXd G;
+  Eigen::MatrixXd Q;
   Vec6 o;
-  if (!json_to_vec(j, "offset", o, e)) {
+  Vec6 rms = Vec6::Zero();
+  if (!json_to_rows(j, "gain", 6, G, e) || (type == "quadratic" && !json_to_rows(j, "quadratic", 21, Q, e)) ||
+      !json_to_vec(j, "offset", o, e) ||
+      (j.contains("residual_rms") && !json_to_vec(j, "residual_rms", rms, e))) {
     error = where + e;
     return nullptr;
   }
-  auto cal = std::make_unique<LinearCalibration>(G, o);
-  if (j.contains("residual_rms")) {
-    if (!json_to_vec(j, "residual_rms", cal->residual_rms, e)) {
-      error = where + e;
-      return nullptr;
-    }
+  const std::size_t samples =
+      j.contains("samples") && j["samples"].is_number_unsigned() ? j["samples"].get<std::size_t>() : 0;
+  if (type == "quadratic") {
+    auto cal = std::make_unique<QuadraticCalibration>(Mat6(G), QuadraticCalibration::Quadratic(Q), o);
+    cal->residual_rms = rms;
+    cal->samples = samples;
+    return cal;
   }
-  if (j.contains("samples") && j["samples"].is_number_unsigned())
-    cal->samples = j["samples"].get<std::size_t>();
+  auto cal = std::make_unique<LinearCalibration>(Mat6(G), o);
+  cal->residual_rms = rms;
+  cal->samples = samples;
   return cal;
 }
 
 void register_calibration_loader(const std::string& type, CalibrationLoader loader) {
-  if (type == "linear") return;
+  if (type == "linear" || type == "quadratic") return;
   std::lock_guard lock(registry_mutex());
   registry()[type] = std::move(loader);
 }

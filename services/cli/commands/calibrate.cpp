@@ -95,6 +95,7 @@ struct Options {
   std::string min_markers_text = "4";
   std::string gravity_text;
   std::string rho_a_text;
+  std::string fit = "linear";  ///< calibration form: linear, quadratic, or auto (cross-validated)
   bool gravity_free_fit = false;
   bool no_gravity = false;
   bool drift = false;
@@ -299,7 +300,35 @@ int run(const Options& o) {
     return f;
   };
   const sensing::PairBuildResult pairs = sensing::build_calibration_pairs(records, fit, po);
-  const sensing::CalibrationFitResult r = sensing::fit_linear_calibration(pairs.pairs);
+  const sensing::CalibrationFitResult lin = sensing::fit_linear_calibration(pairs.pairs);
+  // The quadratic form absorbs the gauges' quadratic non-linearity but has 28 unknowns per axis:
+  // `auto` keeps it only if it predicts held-out pairs clearly better (5-fold cross-validation).
+  sensing::CalibrationCrossValidation cv;
+  if (o.fit != "linear" && lin.ok) cv = sensing::cross_validate_calibration(pairs.pairs);
+  const bool quadratic = o.fit == "quadratic" || (o.fit == "auto" && cv.prefer_quadratic());
+  const sensing::QuadraticFitResult quad =
+      quadratic ? sensing::fit_quadratic_calibration(pairs.pairs) : sensing::QuadraticFitResult{};
+  struct Chosen {
+    bool ok;
+    std::string error;
+    geometry::Vec6 residual_rms, uncalibrated_rms, offset;
+    double condition;
+    geometry::Mat6 gain;
+  };
+  const Chosen r = quadratic ? Chosen{quad.ok,
+                                      quad.error,
+                                      quad.residual_rms,
+                                      quad.uncalibrated_rms,
+                                      quad.calibration.offset(),
+                                      quad.condition,
+                                      quad.calibration.gain()}
+                             : Chosen{lin.ok,
+                                      lin.error,
+                                      lin.residual_rms,
+                                      lin.uncalibrated_rms,
+                                      lin.calibration.offset(),
+                                      lin.condition,
+                                      lin.calibration.gain()};
   json j;
   j["source"] = source;
   j["model"] = loaded ? "kirchhoff-loaded" : "kirchhoff";
@@ -323,29 +352,45 @@ int run(const Options& o) {
     std::cerr << "ftwire calibrate: " << r.error << "\n";
     return 1;
   }
-  if (auto e = sensing::save_calibration(r.calibration, o.out)) throw BadInput(*e);
+  if (auto e = quadratic ? sensing::save_calibration(quad.calibration, o.out)
+                         : sensing::save_calibration(lin.calibration, o.out))
+    throw BadInput(*e);
   j["ok"] = true;
+  j["type"] = quadratic ? "quadratic" : "linear";
+  if (cv.ok) {
+    j["cross_validation"] = {{"folds", cv.folds},
+                             {"linear_rms", vec_json(cv.linear_rms)},
+                             {"quadratic_rms", vec_json(cv.quadratic_rms)},
+                             {"linear_score", cv.linear_score},
+                             {"quadratic_score", cv.quadratic_score}};
+  } else if (o.fit != "linear") {
+    j["cross_validation"] = {{"error", cv.error}};
+  }
   j["out"] = o.out;
   j["residual_rms"] = vec_json(r.residual_rms);
   j["uncalibrated_rms"] = vec_json(r.uncalibrated_rms);
   j["condition"] = r.condition;
   json g = json::array();
-  for (int i = 0; i < 6; ++i) g.push_back(vec_json(r.calibration.gain().row(i).transpose()));
+  for (int i = 0; i < 6; ++i) g.push_back(vec_json(r.gain.row(i).transpose()));
   j["gain"] = g;
-  j["offset"] = vec_json(r.calibration.offset());
+  j["offset"] = vec_json(r.offset);
   j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << j.dump() << std::endl;
 
   static const char* kAxis[] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
   std::ostringstream t;
-  t << "calibration from " << source << " (model " << (loaded ? "kirchhoff-loaded" : "kirchhoff")
-    << "): " << pairs.pairs.size() << " of " << records.size() << " samples used (" << pairs.rejected
-    << " rejected), condition " << std::setprecision(3) << r.condition
+  t << (quadratic ? "quadratic" : "linear") << " calibration from " << source << " (model "
+    << (loaded ? "kirchhoff-loaded" : "kirchhoff") << "): " << pairs.pairs.size() << " of " << records.size()
+    << " samples used (" << pairs.rejected << " rejected), condition " << std::setprecision(3) << r.condition
     << "\n  axis    unit    RMS before    RMS after\n";
   for (int i = 0; i < 6; ++i) {
     t << "  " << std::left << std::setw(7) << kAxis[i] << std::setw(8) << (i < 3 ? "N·m" : "N") << std::right
       << std::scientific << std::setprecision(3) << std::setw(11) << r.uncalibrated_rms(i) << std::setw(13)
       << r.residual_rms(i) << std::defaultfloat << "\n";
+  }
+  if (cv.ok) {
+    t << "  5-fold cross-validation score (held-out, scale-free): linear " << std::setprecision(4)
+      << cv.linear_score << ", quadratic " << cv.quadratic_score << "\n";
   }
   t << "  written to " << o.out << "\n";
   std::cerr << t.str();
@@ -355,7 +400,9 @@ int run(const Options& o) {
 std::function<int()> setup_calibrate(CLI::App& app) {
   auto o = std::make_shared<Options>();
   app.description(
-      "Linear F/T calibration against the Kirchhoff model (thesis 4.2.1): --sim PRESET | --from CSV");
+      "F/T calibration against the Kirchhoff model (thesis 4.2.1), linear or quadratic: --sim PRESET | "
+      "--from "
+      "CSV");
   app.add_option("--sim", o->sim_preset, "record from the in-process simulator with this wire preset");
   app.add_option("--from", o->from, "recorded CSV (sample, tau_x..f_z in the wire frame, m<k>_x/y/z)");
   app.add_option("--out", o->out, "calibration file to write (JSON, loaded by ftwire-sensing)");
@@ -376,6 +423,10 @@ std::function<int()> setup_calibrate(CLI::App& app) {
                  "from: gravity gx,gy,gz in the base wire frame (m/s²): fit the gravity-loaded model");
   app.add_option("--rho-a", o->rho_a_text,
                  "wire line density for the loaded model (kg/m, default the preset's)");
+  app.add_option("--fit", o->fit,
+                 "calibration form: linear (6x6 + offset), quadratic (+ 21 products per axis), or auto "
+                 "(the quadratic only if 5-fold cross-validation prefers it)")
+      ->check(CLI::IsMember({"linear", "quadratic", "auto"}));
   app.add_flag("--gravity-free-fit", o->gravity_free_fit,
                "fit the gravity-free model even with gravity on (learns the weight into the calibration)");
   return [o]() -> int {

@@ -20,7 +20,9 @@
 /// calibrated (the same calibration, fitted with the gravity-free model as `ftwire calibrate
 /// --gravity-free-fit`). The column "loaded m20: cal(loaded)" uses a calibration fitted with the
 /// gravity-aware model wrench (sensing/loaded_model_wrench.hpp: loaded rod fitted to the markers,
-/// as `ftwire calibrate --sim` does with gravity on) and the loaded backend.
+/// as `ftwire calibrate --sim` does with gravity on) and the loaded backend; "loaded m20: quad(loaded)"
+/// the quadratic calibration fitted to the same pairs (`ftwire calibrate --model quadratic`), which
+/// absorbs the sensor's quadratic gauge non-linearity.
 ///
 /// Bias drift is off by default in both runs (as `ftwire calibrate`: a random walk of the bias is
 /// a tare's job, not a calibration's); `--drift 1` keeps it in the evaluation run.
@@ -114,11 +116,12 @@ int main(int argc, char** argv) {
       "shape accuracy vs simulator truth, gravity on, bias drift %s; RMS along the wire (41 points), mm\n",
       drift ? "on" : "off");
   std::printf(
-      "%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %4s | "
+      "%-16s %5s %9s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s | %-15s "
+      "| %4s | "
       "%s\n",
       "preset", "eval", "cal used", "1 sample: raw", "1 sample: cal", "mean 20: raw", "mean 20: cal",
       "mean 20: offset", "model only", "loaded: model", "loaded m20: raw", "loaded m20: cal",
-      "loaded m20: cal(loaded)", "used", "s");
+      "loaded m20: cal(loaded)", "loaded m20: quad(loaded)", "used", "s");
   std::printf("%-32s | (mean / max mm, over configurations)\n", "");
   for (const auto& preset : sim::wire_presets()) {
     if (!only.empty() && preset.name != only) continue;
@@ -131,8 +134,10 @@ int main(int argc, char** argv) {
     // 1. Calibration, as `ftwire calibrate --sim PRESET` (gravity on).
     std::string cal_note;
     std::optional<sensing::LinearCalibration> cal;
-    std::optional<sensing::LinearCalibration> cal_offset;  // gain fixed to I: o = mean(a_fit − w)
-    std::optional<sensing::LinearCalibration> cal_loaded;  // fitted with the loaded model wrench
+    std::optional<sensing::LinearCalibration> cal_offset;      // gain fixed to I: o = mean(a_fit − w)
+    std::optional<sensing::LinearCalibration> cal_loaded;      // fitted with the loaded model wrench
+    std::optional<sensing::QuadraticCalibration> quad_loaded;  // quadratic, same pairs
+    std::string cv_note;  // what `ftwire calibrate --model auto` would choose
     std::size_t used = 0;
     std::size_t used_loaded = 0;
     {
@@ -171,6 +176,19 @@ int main(int argc, char** argv) {
         } else {
           cal_note += (cal_note.empty() ? "" : "; ") + std::string("loaded: ") + lfit.error;
         }
+        const auto qfit = sensing::fit_quadratic_calibration(lpairs.pairs);
+        const auto cv = sensing::cross_validate_calibration(lpairs.pairs);
+        if (cv.ok) {
+          char buf[128];
+          std::snprintf(buf, sizeof buf, "  cv score linear %.4f quadratic %.4f -> %s", cv.linear_score,
+                        cv.quadratic_score, cv.prefer_quadratic() ? "quadratic" : "linear");
+          cv_note = buf;
+        }
+        if (qfit.ok) {
+          quad_loaded = qfit.calibration;
+        } else {
+          cal_note += (cal_note.empty() ? "" : "; ") + std::string("quadratic: ") + qfit.error;
+        }
       }
     }
     // 2. Evaluation on other configurations.
@@ -202,7 +220,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "shape_accuracy: %s\n", error.c_str());
       return 2;
     }
-    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth, l_truth, l_raw_avg, l_cal_avg, l_lcal_avg;
+    Stats raw, calibrated, raw_avg, cal_avg, off_avg, truth, l_truth, l_raw_avg, l_cal_avg, l_lcal_avg,
+        l_quad;
     int failed = 0;
     auto add = [&](Stats& st, const Vec6& a, const std::vector<Vec3>& truth_points,
                    ftwire::estimation::ShapeBackend* be = nullptr) {
@@ -227,20 +246,23 @@ int main(int argc, char** argv) {
       add(l_raw_avg, r.record.raw, r.truth_points, loaded.get());
       if (cal) add(l_cal_avg, cal->apply(r.record.raw), r.truth_points, loaded.get());
       if (cal_loaded) add(l_lcal_avg, cal_loaded->apply(r.record.raw), r.truth_points, loaded.get());
+      if (quad_loaded) add(l_quad, quad_loaded->apply(r.record.raw), r.truth_points, loaded.get());
     }
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf(
         "%-16s %5zu %4zu/%-4d | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / "
         "%6.1f | "
-        "%6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %4zu | %.0f",
+        "%6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | %6.1f / %6.1f | "
+        "%4zu | "
+        "%.0f",
         preset.name.c_str(), rec.records.size(), used, n_cal, raw.mean(), raw.max(), calibrated.mean(),
         calibrated.max(), raw_avg.mean(), raw_avg.max(), cal_avg.mean(), cal_avg.max(), off_avg.mean(),
         off_avg.max(), truth.mean(), truth.max(), l_truth.mean(), l_truth.max(), l_raw_avg.mean(),
-        l_raw_avg.max(), l_cal_avg.mean(), l_cal_avg.max(), l_lcal_avg.mean(), l_lcal_avg.max(), used_loaded,
-        secs);
+        l_raw_avg.max(), l_cal_avg.mean(), l_cal_avg.max(), l_lcal_avg.mean(), l_lcal_avg.max(),
+        l_quad.mean(), l_quad.max(), used_loaded, secs);
     if (failed > 0) std::printf("  (%d estimates failed)", failed);
     if (!cal_note.empty()) std::printf("  (no calibration: %s)", cal_note.c_str());
-    std::printf("  snaps %d\n", rec.snaps);
+    std::printf("  snaps %d%s\n", rec.snaps, cv_note.c_str());
     std::fflush(stdout);
   }
   return 0;

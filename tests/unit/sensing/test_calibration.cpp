@@ -3,13 +3,16 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include "ftwire/sensing/calibration.hpp"
 #include "ftwire/sensing/calibration_fit.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
+#include "ftwire/sensing/rod_model_wrench.hpp"
 
 namespace ftwire::sensing {
 namespace {
@@ -104,6 +107,114 @@ TEST(CalibrationFit, RefusesDegenerateData) {
   r = fit_linear_calibration(s.pairs);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("pair 17"), std::string::npos) << r.error;
+}
+
+// ---------------------------------------------------------------- quadratic
+TEST(QuadraticCalibrationFit, MonomialsAreTheProductsInTheDocumentedOrder) {
+  const Vec6 w = (Vec6() << 1, 2, 3, 4, 5, 6).finished();
+  const Monomials m = quadratic_monomials(w);
+  EXPECT_EQ(m(0), 1.0);    // (0,0)
+  EXPECT_EQ(m(5), 6.0);    // (0,5)
+  EXPECT_EQ(m(6), 4.0);    // (1,1)
+  EXPECT_EQ(m(11), 9.0);   // (2,2)
+  EXPECT_EQ(m(20), 36.0);  // (5,5)
+  EXPECT_DOUBLE_EQ(m.sum(), 0.5 * (w.sum() * w.sum() + w.squaredNorm()));
+}
+
+TEST(QuadraticCalibrationFit, NoiseFreeQuadraticMapIsRecoveredExactly) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const Synthetic lin = make_synthetic(200, 0.0, 11);
+  QuadraticCalibration::Quadratic Q;
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 21; ++c) Q(r, c) = 0.05 * nd(rng);
+  std::vector<CalibrationPair> pairs = lin.pairs;
+  for (auto& p : pairs) p.model += Q * quadratic_monomials(p.raw);
+  const auto r = fit_quadratic_calibration(pairs);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT((r.calibration.gain() - lin.G).norm(), 1e-9);
+  EXPECT_LT((r.calibration.quadratic() - Q).norm(), 1e-8);
+  EXPECT_LT((r.calibration.offset() - lin.o).norm(), 1e-9);
+  EXPECT_LT(r.residual_rms.maxCoeff(), 1e-10);
+  // The linear fit cannot absorb it.
+  EXPECT_GT(fit_linear_calibration(pairs).residual_rms.maxCoeff(), 1e-3);
+  // Too few pairs for 28 unknowns per axis.
+  const std::vector<CalibrationPair> few(pairs.begin(), pairs.begin() + 27);
+  const auto f = fit_quadratic_calibration(few);
+  EXPECT_FALSE(f.ok);
+  EXPECT_NE(f.error.find("need at least 28"), std::string::npos) << f.error;
+}
+
+// The simulator's gauge model: x_i + κ_i·x_i² in the sensor frame (sensor z along the wire, 0.11 m
+// from the wire frame, the gripper's weight on top), read back through the linear chain the
+// pipeline applies. The inverse of that map is quadratic to second order in κ: a quadratic
+// calibration leaves O(κ²), a linear one O(κ).
+TEST(QuadraticCalibrationFit, AbsorbsTheGaugeNonLinearityALinearCalibrationCannot) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  const Vec6 kappa = (Vec6() << 2e-2, 2e-2, 2e-2, 2e-3, 2e-3, 2e-3).finished();
+  const geometry::Mat3 R = (geometry::Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished();  // wire x = sensor z
+  const Vec3 p(0.0, 0.0, 0.11);
+  const Vec3 fg(0.5, -2.0, -2.5);  // gripper weight in the sensor frame, N
+  const Vec3 cog(0.0, 0.0, 0.06);
+  const auto to_sensor = [&](const Vec6& a) {  // wire-frame wrench → sensor-frame reading
+    Vec6 x;
+    const Vec3 f = R * a.tail<3>();
+    x.head<3>() = R * a.head<3>() + p.cross(f) + cog.cross(fg);
+    x.tail<3>() = f + fg;
+    return x;
+  };
+  const auto to_wire = [&](const Vec6& x) {  // the pipeline's linear chain: minus the weight, frame
+    Vec6 a;
+    const Vec3 f = x.tail<3>() - fg;
+    a.tail<3>() = R.transpose() * f;
+    a.head<3>() = R.transpose() * (x.head<3>() - cog.cross(fg) - p.cross(f));
+    return a;
+  };
+  std::vector<CalibrationPair> pairs;
+  for (int k = 0; k < 400; ++k) {
+    Vec6 a;
+    for (int i = 0; i < 6; ++i) a(i) = (i < 3 ? 0.2 : 3.0) * nd(rng);
+    Vec6 x = to_sensor(a);
+    x += kappa.cwiseProduct(x.cwiseAbs2());
+    pairs.push_back({to_wire(x), a});
+  }
+  ASSERT_LT((to_wire(to_sensor(pairs[0].model)) - pairs[0].model).norm(), 1e-12);
+  const auto lin = fit_linear_calibration(pairs);
+  const auto quad = fit_quadratic_calibration(pairs);
+  ASSERT_TRUE(lin.ok && quad.ok) << lin.error << quad.error;
+  std::printf("[ measured ] residual rms, force axes (N): linear %.4f %.4f %.4f, quadratic %.5f %.5f %.5f\n",
+              lin.residual_rms(3), lin.residual_rms(4), lin.residual_rms(5), quad.residual_rms(3),
+              quad.residual_rms(4), quad.residual_rms(5));
+  for (int i = 0; i < 6; ++i) EXPECT_LT(quad.residual_rms(i), 0.1 * lin.residual_rms(i)) << "axis " << i;
+}
+
+TEST(CalibrationFile, QuadraticRoundTripAndItsKeyIsChecked) {
+  const Synthetic s = make_synthetic(200, 0.01, 9);
+  const auto r = fit_quadratic_calibration(s.pairs);
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto path = (temp_dir() / "quad.json").string();
+  ASSERT_EQ(save_calibration(r.calibration, path), std::nullopt);
+  std::string err;
+  const auto cal = load_calibration(path, err);
+  ASSERT_NE(cal, nullptr) << err;
+  EXPECT_EQ(cal->type(), "quadratic");
+  const auto* q = dynamic_cast<const QuadraticCalibration*>(cal.get());
+  ASSERT_NE(q, nullptr);
+  EXPECT_LT((q->quadratic() - r.calibration.quadratic()).norm(), 1e-12);
+  EXPECT_EQ(q->samples, 200u);
+  const Vec6 w = (Vec6() << 0.1, -0.2, 0.05, 1.0, -2.0, 0.5).finished();
+  EXPECT_LT((cal->apply(w) - r.calibration.apply(w)).norm(), 1e-12);
+  EXPECT_TRUE(cal->apply(Vec6::Constant(NAN)).array().isNaN().all()) << "non-finite in, non-finite out";
+  // The same file without its quadratic rows is refused, naming the key.
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("\"quadratic\":");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 12, "\"quadratik\":");
+  std::ofstream((temp_dir() / "noquad.json").string()) << text;
+  EXPECT_EQ(load_calibration((temp_dir() / "noquad.json").string(), err), nullptr);
+  EXPECT_NE(err.find("'quadratic'"), std::string::npos) << err;
 }
 
 TEST(CalibrationFile, RoundTrip) {
@@ -266,6 +377,35 @@ TEST(CalibrationProcedure, ReadsSharedNitinolRecording) {
   EXPECT_EQ(recs.size(), 943u);
   EXPECT_EQ(recs.front().markers.size(), 11u);
   for (const auto& r : recs) ASSERT_TRUE(r.raw.allFinite());
+}
+
+// The real robot's recording (943 samples, Nitinol 2 mm, 0.82 m): with the shape fit's model
+// wrench, the quadratic form predicts held-out samples better than the linear one on every force
+// axis (5-fold cross-validation), so `ftwire calibrate --fit auto` keeps it.
+TEST(CalibrationProcedure, OnTheRealRecordingTheQuadraticFormPredictsHeldOutSamplesBetter) {
+  const std::string path = FTWIRE_DATA_DIR "/nitinol-2mm-820/samples.csv";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared data at " << path;
+  std::vector<CalibrationRecord> recs;
+  ASSERT_EQ(read_calibration_csv(path, recs), std::nullopt);
+  rod::WireParams p;
+  p.c = Vec3(0.042, 0.055, 0.055);
+  p.L = 0.82;
+  rod::FitOptions fo;
+  fo.ordered = true;  // the recording's markers are ordered from the base
+  const auto pairs = build_calibration_pairs(recs, make_rod_model_wrench(p, fo));
+  ASSERT_GT(pairs.pairs.size(), 900u);
+  const auto cv = cross_validate_calibration(pairs.pairs);
+  ASSERT_TRUE(cv.ok) << cv.error;
+  std::printf(
+      "[ measured ] real data, held-out force RMS (N): linear %.3f %.3f %.3f, quadratic %.3f %.3f %.3f\n",
+      cv.linear_rms(3), cv.linear_rms(4), cv.linear_rms(5), cv.quadratic_rms(3), cv.quadratic_rms(4),
+      cv.quadratic_rms(5));
+  for (int i = 3; i < 6; ++i) EXPECT_LT(cv.quadratic_rms(i), cv.linear_rms(i)) << "axis " << i;
+  EXPECT_TRUE(cv.prefer_quadratic());
+  // Held-out RMS is never below the in-sample residual of the same form.
+  const auto lin = fit_linear_calibration(pairs.pairs);
+  ASSERT_TRUE(lin.ok);
+  for (int i = 0; i < 6; ++i) EXPECT_GE(cv.linear_rms(i), lin.residual_rms(i)) << "axis " << i;
 }
 
 }  // namespace
