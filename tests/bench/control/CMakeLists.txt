@@ -1,0 +1,1 @@
+ftwire_add_benchmark(bench_control SOURCES bench_control.cpp DEPS ftwire::control)
