@@ -30,6 +30,9 @@
 /// 3.39 ± 1.17 mm without arm noise and 4.65 ± 2.71 mm (max 10.5) with it; open loop 3.76 ±
 /// 1.22 mm and 17.47 ± 7.82 mm (max 36.2); open/closed with noise 3.75×; every trial reached its
 /// goal. Without noise both loops end near the identified model's own error (c within 0.5 %).
+/// With the gravity-loaded controller model (--arm-model loaded, the default since; 849 s):
+/// closed 3.35 ± 1.11 / 4.93 ± 2.66 mm (max 10.7), open 3.81 ± 1.50 / 17.98 ± 7.99 mm (max
+/// 34.4), 3.65×: the end point is set by the sensed wrench, not by J, so it hardly changes.
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
 
 #include <cmath>

@@ -36,6 +36,10 @@
 /// 10 mm margin and the sensed shape is off by up to ~14 mm on this wire. With --margin 0.015
 /// (closed loop only, 20 trials, 1780 s) trial 8 passes but trial 16 touches post_left: 19/20
 /// again, 16 reached, path shape error 4.93 ± 3.39 mm (max 23.7).
+/// With the gravity-loaded controller model (--arm-model loaded, the default since; 2100 s):
+/// closed loop 19/20 collision-free (trial 8 again), 16 reached (three ended on the reach
+/// limit), path shape error 4.86 ± 3.16 mm (max 16.1); open loop 14/20, 13 reached, 13.7 ±
+/// 6.1 mm (max 39.5): the open loop's poses now come from the loaded model too.
 #include <wire_msgs/msg/EventPubSubTypes.h>
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/TaskRequestPubSubTypes.h>
