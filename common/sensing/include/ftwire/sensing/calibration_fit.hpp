@@ -58,7 +58,9 @@ struct CalibrationCrossValidation {
   double linear_score = 0.0;
   double quadratic_score = 0.0;
   /// Quadratic only when its score is below `margin` × the linear one (a tie keeps the simpler model).
-  [[nodiscard]] bool prefer_quadratic(double margin = 0.8) const { return ok && quadratic_score < margin * linear_score; }
+  [[nodiscard]] bool prefer_quadratic(double margin = 0.8) const {
+    return ok && quadratic_score < margin * linear_score;
+  }
 };
 CalibrationCrossValidation cross_validate_calibration(const std::vector<CalibrationPair>& pairs,
                                                       int folds = 5,
