@@ -151,6 +151,7 @@ void PlanService::stop() {
 
 void PlanService::on_request(const Request& req) {
   if (ctx_ != nullptr) ctx_->health->count_in();
+  if (!request_log_.admit(req, *results_)) return;
   std::unique_lock lock(queue_mutex_);
   const int waiting = static_cast<int>(queue_.size());
   const int idle = cfg_.max_concurrent - busy_;
@@ -276,6 +277,7 @@ void PlanService::reply(Result r, const Request& req) {
   r.header().stamp(dds::to_msg_time(dds::now_ns()));
   r.header().frame_id("wire_base");
   std::lock_guard lock(reply_mutex_);
+  request_log_.record(r);
   if (results_ && results_->publish(r)) {
     if (ctx_ != nullptr) ctx_->health->count_out();
   } else {

@@ -26,6 +26,7 @@
 
 #include "ftwire/collision/scene.hpp"
 #include "ftwire/dds/publisher.hpp"
+#include "ftwire/dds/request_log.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/planning/config.hpp"
 #include "ftwire/planning/planner.hpp"
@@ -90,6 +91,9 @@ class PlanService final : public service::Service {
 
   std::mutex reply_mutex_;
   std::unique_ptr<dds::Publisher<wire_msgs::msg::PlanResultPubSubType>> results_;
+  /// A resent request (same client and id: its result was lost during discovery) is planned once
+  /// and answered again from here.
+  dds::RequestLog<wire_msgs::msg::PlanResult> request_log_{32};
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::ScenePubSubType>> scene_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>> params_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::PlanRequestPubSubType>> requests_;

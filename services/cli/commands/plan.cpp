@@ -201,6 +201,9 @@ int run_plan(const PlanOptions& o) {
                  o.discover_s);
     return 1;
   }
+  // Our reader matching ftwire-plan's writer does not mean its writer has matched our reader yet:
+  // a fast answer (an invalid goal) could be lost. ftwire-plan answers a resend from its log.
+  requester.set_resend_interval(std::chrono::seconds(1));
   const double wait_s = o.timeout_s > 0.0 ? o.timeout_s : (o.time_limit > 0.0 ? o.time_limit : 5.0) + 30.0;
   const auto reply = requester.call(req, std::chrono::milliseconds(static_cast<long long>(1000 * wait_s)));
   if (!reply) {

@@ -351,6 +351,7 @@ std::optional<wire_msgs::msg::PlanResult> System::plan(wire_msgs::msg::PlanReque
     if (!planner_->wait_for_peer(20s))
       throw Abort("no ftwire-plan answered on DDS domain " + std::to_string(domain_));
     sleep_checked(500ms);
+    planner_->set_resend_interval(1s);  // ftwire-plan answers a resend from its RequestLog
   }
   check();
   return planner_->call(std::move(req), std::chrono::milliseconds(static_cast<long long>(timeout_s * 1000)));
