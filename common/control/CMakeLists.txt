@@ -1,3 +1,8 @@
+# ftwire::control — the closed-loop controller. Needs common/rod and common/sim (the gravity-loaded
+# model), configured after this folder (alphabetical order): test the skip list.
+if("rod" IN_LIST FTWIRE_SKIP_PARTS OR "sim" IN_LIST FTWIRE_SKIP_PARTS)
+  return()
+endif()
 ftwire_add_library(control
   SOURCES
     src/config.cpp
