@@ -9,10 +9,6 @@
 
 namespace ftwire::estimation {
 
-sim::Wire LoadedBackend::to_wire(const rod::WireParams& p, double rho_a) {
-  return sim::wire_from_params(p, rho_a);
-}
-
 LoadedBackend::LoadedBackend(const rod::WireParams& params, const ShapeOptions& options)
     : params_(params),
       options_(options),
@@ -20,12 +16,12 @@ LoadedBackend::LoadedBackend(const rod::WireParams& params, const ShapeOptions& 
       gravity_base_(options.gravity_base) {
   if (auto e = options.validate()) throw std::invalid_argument("shape options: " + *e);
   if (auto e = params.validate()) throw std::invalid_argument("wire params: " + *e);
-  if (auto e = to_wire(params, rho_a_).validate()) throw std::invalid_argument(*e);
+  if (auto e = sim::wire_from_params(params, rho_a_).validate()) throw std::invalid_argument(*e);
 }
 
 std::optional<std::string> LoadedBackend::set_params(const rod::WireParams& p) {
   if (auto e = p.validate()) return "wire params: " + *e;
-  if (auto e = to_wire(p, rho_a_).validate()) return *e;
+  if (auto e = sim::wire_from_params(p, rho_a_).validate()) return *e;
   params_ = p;
   return std::nullopt;
 }
@@ -52,7 +48,8 @@ ShapeEstimate LoadedBackend::estimate(const Vec6& a) {
     out.error = "wire state is not finite";
     return out;
   }
-  sim::RodResult r = sim::integrate_rod(to_wire(params_, rho_a_), gravity_base_, a, rod_options(a));
+  sim::RodResult r =
+      sim::integrate_rod(sim::wire_from_params(params_, rho_a_), gravity_base_, a, rod_options(a));
   if (!r.ok) {
     out.error = r.error;
     return out;

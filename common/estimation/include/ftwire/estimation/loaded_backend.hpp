@@ -30,8 +30,6 @@ class LoadedBackend final : public ShapeBackend {
   [[nodiscard]] const Vec3& gravity_base() const { return gravity_base_; }
   [[nodiscard]] double line_density() const { return rho_a_; }
 
-  /// The sim::Wire integrated for parameters p and line density ρA (kg/m).
-  static sim::Wire to_wire(const rod::WireParams& p, double rho_a);
   /// The sim::RodOptions used for wrench a (steps: options.steps, or 0 = the larger of the
   /// simulator's 200 and rod::default_steps_rk4(p, a)).
   [[nodiscard]] sim::RodOptions rod_options(const Vec6& a) const;
