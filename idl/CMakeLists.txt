@@ -4,7 +4,7 @@
 #
 # fastddsgen 2.3 also regenerates every included IDL next to the one it processes, so each IDL
 # is generated into a private scratch folder and only its own four files are copied out; that
-# keeps parallel builds from writing the same file twice.
+# keeps parallel builds from writing the same file twice (idl/run_fastddsgen.cmake).
 file(GLOB_RECURSE FTWIRE_IDL_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.idl)
 list(SORT FTWIRE_IDL_FILES)
@@ -20,13 +20,10 @@ foreach(idl ${FTWIRE_IDL_FILES})
   set(outputs ${out}/${name}.h ${out}/${name}.cxx ${out}/${name}PubSubTypes.h ${out}/${name}PubSubTypes.cxx)
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch} ${out}
-    COMMAND ${FASTDDSGEN} -cs -typeros2 -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${scratch}
-            ${CMAKE_CURRENT_SOURCE_DIR}/${idl} > ${scratch}.log
-    COMMAND ${CMAKE_COMMAND} -E copy ${scratch}/${name}.h ${scratch}/${name}.cxx
-            ${scratch}/${name}PubSubTypes.h ${scratch}/${name}PubSubTypes.cxx ${out}/
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
+    COMMAND ${CMAKE_COMMAND} -DFASTDDSGEN=${FASTDDSGEN} -DIDL_ROOT=${CMAKE_CURRENT_SOURCE_DIR}
+            -DIDL=${idl} -DNAME=${name} -DSCRATCH=${scratch} -DOUT=${out} -P
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_fastddsgen.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl} ${CMAKE_CURRENT_SOURCE_DIR}/run_fastddsgen.cmake
     COMMENT "fastddsgen ${idl}"
     VERBATIM)
   list(APPEND generated_sources ${out}/${name}.cxx ${out}/${name}PubSubTypes.cxx)
