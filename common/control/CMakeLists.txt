@@ -11,6 +11,7 @@ ftwire_add_library(control
     src/wrench_averager.cpp
     src/safety.cpp
     src/feedback_gate.cpp
+    src/motion_jacobian.cpp
     src/task.cpp
     src/open_loop.cpp
     src/controller.cpp

@@ -13,6 +13,7 @@ ftwire_add_library(sensing
     src/gravity_compensation.cpp
     src/low_pass_filter.cpp
     src/model_monitor.cpp
+    src/motion_alignment.cpp
     src/netft_driver.cpp
     src/pipeline.cpp
     src/pipeline_config.cpp

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -99,28 +100,53 @@ void ShapeService::configure(const config::Config& s) {
 
   const auto c = s.section("collision");
   c.allow_only({"enabled", "window_s", "threshold", "threshold_moving", "rearm_fraction", "holdoff_s",
-                "average_samples", "max_hold_s", "use_arm_stamp"});
+                "average_samples", "max_hold_s", "use_arm_stamp", "predict_motion", "max_wait_s",
+                "noise_sigmas", "noise_time_s", "noise_warmup_samples", "prediction_filter"});
   collision_enabled_ = c.get<bool>("enabled", true);
   collision_config_ = sensing::CollisionConfig{};
-  // Service defaults tuned with tests/bench/sensing/collision_study (30 simulated minutes each
-  // on nitinol-2mm-820 and nitinol-3mm-820, default sensor noise, no motion prediction): the
-  // library's 1 / 3 gave 3242 false alarms per hour on the 2 mm wire (its force noise, 0.05 N, is
-  // 0.6 normalised units); these give none on either wire.
-  collision_config_.threshold = 3.0;
-  collision_config_.threshold_moving = 6.0;
+  // Service defaults tuned with tests/bench/sensing/collision_study (30 simulated minutes each on
+  // nitinol-2mm-820 and nitinol-3mm-820 with a firm contact, default sensor noise, the arm's
+  // motion predicted with the loaded model): thresholds relative to the measured noise (z = 4
+  // over a floor of 1, k = 3) find 41/54 contacts on the 2 mm wire with no false alarm in 0.47 h
+  // and 210/345 on the 3 mm wire with 1 in 0.29 h; the fixed 3 / 6 of before found 43/54 and
+  // 10/345 (README of common/sensing).
+  collision_config_.threshold = 1.0;
+  collision_config_.threshold_moving = 2.0;
   collision_config_.average_samples = 3;
+  collision_config_.noise_sigmas = 4.0;
   collision_config_.window_s = c.number("window_s", collision_config_.window_s, 1e-6, 60.0);
   collision_config_.threshold = c.number("threshold", collision_config_.threshold, 1e-9, 1e9);
   collision_config_.threshold_moving =
       c.number("threshold_moving", collision_config_.threshold_moving, 1e-9, 1e9);
   collision_config_.rearm_fraction = c.number("rearm_fraction", collision_config_.rearm_fraction, 1e-6, 1.0);
   collision_config_.holdoff_s = c.number("holdoff_s", collision_config_.holdoff_s, 0.0, 3600.0);
-  const double avg = c.number("average_samples", collision_config_.average_samples, 1, 1000);
-  if (std::floor(avg) != avg) throw c.error("average_samples", "must be an integer");
-  collision_config_.average_samples = static_cast<int>(avg);
+  auto integer = [&](const char* key, double fallback, double lo, double hi) {
+    const double v = c.number(key, fallback, lo, hi);
+    if (std::floor(v) != v) throw c.error(key, "must be an integer");
+    return static_cast<int>(v);
+  };
+  collision_config_.average_samples = integer("average_samples", collision_config_.average_samples, 1, 1000);
   collision_config_.max_hold_s = c.number("max_hold_s", collision_config_.max_hold_s, 0.0, 60.0);
+  collision_config_.noise_sigmas = c.number("noise_sigmas", collision_config_.noise_sigmas, 0.0, 1e3);
+  collision_config_.noise_time_s = c.number("noise_time_s", collision_config_.noise_time_s, 1e-3, 1e5);
+  collision_config_.noise_warmup_samples =
+      integer("noise_warmup_samples", collision_config_.noise_warmup_samples, 1, 1e6);
   collision_use_arm_stamp_ = c.get<bool>("use_arm_stamp", true);
   if (auto e = collision_config_.validate()) throw c.error("", *e);
+  collision_predict_motion_ = c.get<bool>("predict_motion", true);
+  alignment_config_ = sensing::MotionAlignmentConfig{};
+  alignment_config_.max_wait_s = c.number("max_wait_s", alignment_config_.max_wait_s, 1e-3, 10.0);
+  // The sensing pipeline's low-pass filter, so the prediction lags like the measurement.
+  const auto f = c.section("prediction_filter");
+  f.allow_only({"type", "cutoff_hz", "rate_hz"});
+  const std::string ftype = f.get<std::string>("type", "none");
+  const auto type = sensing::filter_type_from_string(ftype);
+  if (!type) throw f.error("type", "must be none, first_order or butterworth2 (got '" + ftype + "')");
+  alignment_config_.filter.type = *type;
+  alignment_config_.filter.cutoff_hz = f.number("cutoff_hz", alignment_config_.filter.cutoff_hz, 1e-6, 1e6);
+  alignment_config_.filter.rate_hz = f.number("rate_hz", alignment_config_.filter.rate_hz, 1e-6, 1e6);
+  if (auto e = alignment_config_.filter.validate()) throw c.error("prediction_filter", *e);
+  if (auto e = alignment_config_.validate()) throw c.error("max_wait_s", *e);
 
   std::string error;
   backend_ = estimation::make_backend(backend_name_, nominal_, options_, error);
@@ -150,21 +176,103 @@ void ShapeService::start(service::Context& ctx) {
       [this](const wire_msgs::msg::WireParams& m, const dds::SampleMeta&) { on_params(m); });
   arm_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::ArmStatePubSubType>>(
       p, kArmState, dds::Role::kSensorStream,
-      [this](const wire_msgs::msg::ArmState& m, const dds::SampleMeta&) {
-        Arm a;
-        a.b = dds::from_msg(m.b());
-        const auto& o = m.base_world().orientation();
-        const double qn = std::sqrt(o.w() * o.w() + o.x() * o.x() + o.y() * o.y() + o.z() * o.z());
-        if (std::isfinite(qn) && std::abs(qn - 1.0) < 1e-3) a.base_R = dds::from_msg(m.base_world()).linear();
-        a.moving = m.moving();
-        a.receive_ns = steady_ns();
-        a.stamp_ns = dds::from_msg_time(m.header().stamp());
-        std::lock_guard lock(mutex_);
-        arm_ = a;
-      });
+      [this](const wire_msgs::msg::ArmState& m, const dds::SampleMeta&) { on_arm(m); });
   state_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>>(
       p, kWireState, dds::Role::kSensorStream,
       [this](const wire_msgs::msg::WireState& m, const dds::SampleMeta&) { on_state(m); });
+}
+
+void ShapeService::on_arm(const wire_msgs::msg::ArmState& m) {
+  Arm a;
+  a.b = dds::from_msg(m.b());
+  const auto& o = m.base_world().orientation();
+  const double qn = std::sqrt(o.w() * o.w() + o.x() * o.x() + o.y() * o.y() + o.z() * o.z());
+  if (std::isfinite(qn) && std::abs(qn - 1.0) < 1e-3) a.base_R = dds::from_msg(m.base_world()).linear();
+  a.moving = m.moving();
+  a.receive_ns = steady_ns();
+  a.stamp_ns = dds::from_msg_time(m.header().stamp());
+  rod::WireParams params;
+  std::uint64_t generation = 0;
+  std::optional<geometry::Vec6> a_latest;
+  {
+    std::lock_guard lock(mutex_);
+    arm_ = a;
+    params = current_params_;
+    generation = params_generation_;
+    a_latest = latest_a_;
+  }
+  if (!collision_enabled_ || !collision_predict_motion_) return;
+  sensing::ArmMotionState st;
+  st.stamp_ns = a.stamp_ns;
+  st.b = a.b;
+  st.moving = a.moving;
+  // J only while the arm moves (a still arm explains nothing): at the model's equilibrium for the
+  // measured b, warm-started along the motion (control/motion_jacobian.hpp); a few ms when loaded.
+  if (a_latest && (a.moving || prev_arm_moving_)) {
+    control::Loading load;
+    if (loaded_ != nullptr) {
+      load.line_density_kg_m = line_density_kg_m_;
+      load.gravity_base = (a.base_R ? *a.base_R : base_R_config_).transpose() * gravity_world_;
+    }
+    if (!motion_jacobian_ || generation != motion_jacobian_generation_ ||
+        load.gravity_base != motion_jacobian_gravity_) {
+      motion_jacobian_ = std::make_unique<control::MotionJacobian>(params, load);  // both validated
+      motion_jacobian_generation_ = generation;
+      motion_jacobian_gravity_ = load.gravity_base;
+    }
+    st.jacobian = motion_jacobian_->at(a.b, *a_latest);
+    if (!st.jacobian) jacobian_failures_.fetch_add(1, std::memory_order_relaxed);
+  } else if (motion_jacobian_) {
+    motion_jacobian_->reset();
+  }
+  prev_arm_moving_ = a.moving;
+  std::lock_guard lock(collision_mutex_);
+  ensure_detector();
+  released_.clear();
+  aligner_->add_arm_state(st, released_);
+  detect(released_);
+}
+
+void ShapeService::ensure_detector() {
+  std::uint64_t generation = 0;
+  rod::WireParams params;
+  {
+    std::lock_guard lock(mutex_);
+    generation = params_generation_;
+    params = current_params_;
+  }
+  if (!aligner_) aligner_ = std::make_unique<sensing::MotionAligner>(alignment_config_);
+  if (collision_ && generation == collision_generation_) return;
+  sensing::CollisionConfig cc = collision_config_;
+  const auto scales = sensing::CollisionConfig::for_wire(params.c(1), params.L);
+  cc.torque_scale_nm = scales.torque_scale_nm;
+  cc.force_scale_n = scales.force_scale_n;
+  collision_ = std::make_unique<sensing::CollisionDetector>(cc);
+  collision_generation_ = generation;
+}
+
+void ShapeService::detect(const std::vector<sensing::AlignedSample>& released) {
+  for (const auto& r : released) {
+    auto ev = collision_->update(r.sample, r.hint);
+    if (!ev) continue;
+    collisions_.fetch_add(1, std::memory_order_relaxed);
+    wire_msgs::msg::Event e;
+    e.header().stamp(dds::to_msg_time(ev->stamp_ns));
+    e.header().frame_id(frame_id_);
+    e.kind(wire_msgs::msg::Event_Constants::COLLISION);
+    e.source(name());
+    std::ostringstream text;
+    text << "collision: unexplained wrench jump " << ev->magnitude << " (normalised) > " << ev->threshold
+         << " over " << (ev->stamp_ns - ev->reference_stamp_ns) * 1e-6 << " ms"
+         << (r.hint.arm_moving
+                 ? (r.hint.predicted_delta ? ", arm moving (motion subtracted)" : ", arm moving")
+                 : "");
+    e.text(text.str());
+    e.wrench_jump(dds::to_array(ev->wrench_jump));
+    e.value(ev->magnitude);
+    event_pub_->publish(e);
+    spdlog::warn("{}: {}", name(), e.text());
+  }
 }
 
 void ShapeService::on_params(const wire_msgs::msg::WireParams& m) {
@@ -200,49 +308,26 @@ void ShapeService::on_state(const wire_msgs::msg::WireState& m) {
     return;
   }
   if (collision_enabled_) {
-    bool moving = false;
-    std::optional<std::int64_t> arm_stamp;
-    std::uint64_t generation = 0;
-    rod::WireParams params;
-    {
-      std::lock_guard lock(mutex_);
-      moving = arm_ && arm_->moving;
-      if (arm_ && collision_use_arm_stamp_) arm_stamp = arm_->stamp_ns;
-      generation = params_generation_;
-      params = current_params_;
-    }
-    if (!collision_ || generation != collision_generation_) {
-      sensing::CollisionConfig cc = collision_config_;
-      const auto scales = sensing::CollisionConfig::for_wire(params.c(1), params.L);
-      cc.torque_scale_nm = scales.torque_scale_nm;
-      cc.force_scale_n = scales.force_scale_n;
-      collision_ = std::make_unique<sensing::CollisionDetector>(cc);
-      collision_generation_ = generation;
-    }
     sensing::ProcessedSample ps;
     ps.stamp_ns = dds::from_msg_time(m.header().stamp());
     ps.sequence = m.seq();
     ps.wrench = a;
-    sensing::MotionHint hint;
-    hint.arm_moving = moving;
-    hint.state_stamp_ns = arm_stamp;
-    if (auto ev = collision_->update(ps, hint)) {
-      collisions_.fetch_add(1, std::memory_order_relaxed);
-      wire_msgs::msg::Event e;
-      e.header().stamp(dds::to_msg_time(ev->stamp_ns));
-      e.header().frame_id(frame_id_);
-      e.kind(wire_msgs::msg::Event_Constants::COLLISION);
-      e.source(name());
-      std::ostringstream text;
-      text << "collision: unexplained wrench jump " << ev->magnitude << " (normalised) > " << ev->threshold
-           << " over " << (ev->stamp_ns - ev->reference_stamp_ns) * 1e-6 << " ms"
-           << (moving ? ", arm moving" : "");
-      e.text(text.str());
-      e.wrench_jump(dds::to_array(ev->wrench_jump));
-      e.value(ev->magnitude);
-      event_pub_->publish(e);
-      spdlog::warn("{}: {}", name(), e.text());
+    sensing::AlignedSample direct{ps, {}};
+    {
+      std::lock_guard lock(mutex_);
+      latest_a_ = a;
+      direct.hint.arm_moving = arm_ && arm_->moving;
+      if (arm_ && collision_use_arm_stamp_) direct.hint.state_stamp_ns = arm_->stamp_ns;
     }
+    std::lock_guard lock(collision_mutex_);
+    ensure_detector();
+    released_.clear();
+    if (collision_predict_motion_) {
+      aligner_->add_sample(ps, released_);
+    } else {
+      released_.push_back(direct);
+    }
+    detect(released_);
   }
   mailbox_->put(m);
 }
@@ -375,6 +460,15 @@ void ShapeService::stop() {
   state_sub_.reset();
   params_sub_.reset();
   arm_sub_.reset();
+  {
+    // Samples still waiting for an arm state are judged without a prediction, not dropped.
+    std::lock_guard lock(collision_mutex_);
+    if (aligner_ && collision_ && event_pub_) {
+      released_.clear();
+      aligner_->flush(released_);
+      detect(released_);
+    }
+  }
   stop_.store(true);
   mailbox_->close();
   if (thread_.joinable()) {
@@ -384,9 +478,11 @@ void ShapeService::stop() {
         n > 0 ? 1e-3 * static_cast<double>(compute_ns_total_.load()) / static_cast<double>(n) : 0.0;
     spdlog::info(
         "{}: {} wire state(s) received, {} invalid, {} skipped (newer waiting), {} failed, {} shape(s) "
-        "published, {} collision(s); backend time per shape mean {:.1f} us, max {:.1f} us",
+        "published, {} collision(s), {} arm state(s) without a motion prediction; backend time per shape "
+        "mean {:.1f} us, max {:.1f} us",
         name(), received_.load(), invalid_.load(), mailbox_->skipped(), failed_.load(), published_.load(),
-        collisions_.load(), mean_us, 1e-3 * static_cast<double>(compute_ns_max_.load()));
+        collisions_.load(), jacobian_failures_.load(), mean_us,
+        1e-3 * static_cast<double>(compute_ns_max_.load()));
   }
   shape_pub_.reset();
   marker_pub_.reset();

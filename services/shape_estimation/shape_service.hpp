@@ -14,6 +14,15 @@
 /// measured one, frame_id "second_wire"; identity = no residual); Events MODEL_RESIDUAL (alarm
 /// raised) and COLLISION (wrench_jump = unexplained jump of a, N·m and N).
 ///
+/// Collision detection: every valid WireState goes to the detector. With `collision.predict_motion`
+/// (default) it first waits (≤ `collision.max_wait_s`) in a MotionAligner for the ArmState that
+/// covers its stamp, and the ArmState callback evaluates J of the wire model (weightless, or
+/// loaded with `backend: loaded`) at the model's equilibrium for the measured b while the arm
+/// moves (control/motion_jacobian.hpp), so the wrench change the motion explains, J⁻¹·δb, is
+/// subtracted and the still threshold applies during motion
+/// (sensing/motion_alignment.hpp). The detector runs in whichever callback releases samples,
+/// under its own mutex.
+///
 /// Threads: the WireState callback runs the collision detector (every valid sample, cheap) and
 /// puts the state into a bounded mailbox (`max_backlog` states, default 128 = 128 ms at 1 kHz); a
 /// worker computes the shapes in order. A burst is absorbed without loss; if the worker falls
@@ -33,6 +42,7 @@
 #include <optional>
 #include <thread>
 
+#include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/estimation/latest_mailbox.hpp"
@@ -40,6 +50,7 @@
 #include "ftwire/estimation/shape_backend.hpp"
 #include "ftwire/sensing/collision_detector.hpp"
 #include "ftwire/sensing/model_monitor.hpp"
+#include "ftwire/sensing/motion_alignment.hpp"
 #include "ftwire/service/service.hpp"
 
 namespace ftwire::services {
@@ -74,6 +85,11 @@ class ShapeService final : public service::Service {
   void run();  ///< worker thread
   void on_state(const wire_msgs::msg::WireState& m);
   void on_params(const wire_msgs::msg::WireParams& m);
+  void on_arm(const wire_msgs::msg::ArmState& m);
+  /// Creates the detector for the current parameters (scales c2/L, c2/L²). collision_mutex_ held.
+  void ensure_detector();
+  /// Runs the detector on released samples and publishes its events. collision_mutex_ held.
+  void detect(const std::vector<sensing::AlignedSample>& released);
   void publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
   void publish_marker(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
   void monitor(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
@@ -97,13 +113,24 @@ class ShapeService final : public service::Service {
   /// Pass the ArmState stamp to the detector, so a still-threshold crossing in the first
   /// ≤ 1/truth_rate of a motion is held until an arm state covers it (collision_detector.hpp).
   bool collision_use_arm_stamp_ = true;
+  /// Subtract the arm's motion J⁻¹·δb (MotionAligner); off: the `moving` flag and threshold_moving.
+  bool collision_predict_motion_ = true;
+  sensing::MotionAlignmentConfig alignment_config_;
 
   // Runtime.
   service::Context* ctx_ = nullptr;
-  std::unique_ptr<estimation::ShapeBackend> backend_;      ///< worker thread only
-  estimation::LoadedBackend* loaded_ = nullptr;            ///< backend_ if it is the loaded one
-  std::unique_ptr<sensing::ModelMonitor> monitor_;         ///< worker thread only
-  std::unique_ptr<sensing::CollisionDetector> collision_;  ///< WireState callback only
+  std::unique_ptr<estimation::ShapeBackend> backend_;  ///< worker thread only
+  estimation::LoadedBackend* loaded_ = nullptr;        ///< backend_ if it is the loaded one
+  std::unique_ptr<sensing::ModelMonitor> monitor_;     ///< worker thread only
+  std::mutex collision_mutex_;  ///< guards collision_, aligner_, released_, collision_generation_
+  std::unique_ptr<sensing::CollisionDetector> collision_;
+  std::unique_ptr<sensing::MotionAligner> aligner_;
+  std::vector<sensing::AlignedSample> released_;
+  // ArmState callback only: the motion Jacobian for the current parameters and gravity.
+  bool prev_arm_moving_ = false;
+  std::unique_ptr<control::MotionJacobian> motion_jacobian_;
+  std::uint64_t motion_jacobian_generation_ = 0;
+  geometry::Vec3 motion_jacobian_gravity_ = geometry::Vec3::Zero();
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireShapePubSubType>> shape_pub_;
   std::unique_ptr<dds::Publisher<visualization_msgs::msg::MarkerPubSubType>> marker_pub_;
   std::unique_ptr<dds::Publisher<geometry_msgs::msg::PoseStampedPubSubType>> residual_pub_;
@@ -122,18 +149,20 @@ class ShapeService final : public service::Service {
   rod::WireParams current_params_;
   std::uint64_t params_generation_ = 0;
   std::optional<Arm> arm_;
+  std::optional<geometry::Vec6> latest_a_;  ///< latest valid wire state, N·m and N (for J)
 
-  std::uint64_t collision_generation_ = 0;  ///< WireState callback only
-  std::int64_t last_marker_ns_ = 0;         ///< worker only
+  std::uint64_t collision_generation_ = 0;
+  std::int64_t last_marker_ns_ = 0;  ///< worker only
 
   std::atomic<std::uint64_t> received_{0};
   std::atomic<std::uint64_t> invalid_{0};
   std::atomic<std::uint64_t> failed_{0};
   std::atomic<std::uint64_t> published_{0};
   std::atomic<std::uint64_t> collisions_{0};
-  std::atomic<std::uint64_t> computed_{0};          ///< backend calls
-  std::atomic<std::uint64_t> compute_ns_total_{0};  ///< wall time in the backend, ns
-  std::atomic<std::uint64_t> compute_ns_max_{0};    ///< ns
+  std::atomic<std::uint64_t> jacobian_failures_{0};  ///< arm states whose interval got no prediction
+  std::atomic<std::uint64_t> computed_{0};           ///< backend calls
+  std::atomic<std::uint64_t> compute_ns_total_{0};   ///< wall time in the backend, ns
+  std::atomic<std::uint64_t> compute_ns_max_{0};     ///< ns
 };
 
 }  // namespace ftwire::services

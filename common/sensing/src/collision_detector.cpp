@@ -24,6 +24,10 @@ std::optional<std::string> CollisionConfig::validate() const {
   if (!std::isfinite(holdoff_s) || holdoff_s < 0.0) return "collision.holdoff_s must be >= 0";
   if (average_samples < 1 || average_samples > 1000) return "collision.average_samples must be in [1, 1000]";
   if (!std::isfinite(max_hold_s) || max_hold_s < 0.0) return "collision.max_hold_s must be >= 0";
+  if (!std::isfinite(noise_sigmas) || noise_sigmas < 0.0) return "collision.noise_sigmas must be >= 0";
+  if (!pos(noise_time_s)) return "collision.noise_time_s must be > 0";
+  if (noise_warmup_samples < 1 || noise_warmup_samples > 1000000)
+    return "collision.noise_warmup_samples must be in [1, 1e6]";
   return std::nullopt;
 }
 
@@ -37,8 +41,15 @@ void CollisionDetector::reset() {
   armed_ = true;
   had_event_ = false;
   last_magnitude_ = 0.0;
+  noise_ms_ = 0.0;
+  noise_count_ = 0;
   last_unpredicted_motion_ns_.reset();
   pending_.reset();
+}
+
+double CollisionDetector::current_threshold() const {
+  if (config_.noise_sigmas <= 0.0) return config_.threshold;
+  return std::max(config_.threshold, config_.noise_sigmas * std::sqrt(noise_ms_));
 }
 
 void CollisionDetector::fire(const CollisionEvent& e, std::optional<CollisionEvent>& out) {
@@ -102,8 +113,26 @@ std::optional<CollisionEvent> CollisionDetector::update(const ProcessedSample& s
   // The jump spans [ref.t, cur.t]: unexplained motion anywhere in it (not only in the current
   // sample — the arm may have just stopped) gets the larger threshold.
   const bool motion_in_window = last_unpredicted_motion_ns_ && *last_unpredicted_motion_ns_ >= ref_t;
-  const double theta = motion_in_window ? config_.threshold_moving : config_.threshold;
+  const double theta_still = current_threshold();
+  const double theta_moving = config_.threshold_moving * theta_still / config_.threshold;
+  const double theta = motion_in_window ? theta_moving : theta_still;
   last_magnitude_ = unexplained.norm();
+  if (config_.noise_sigmas > 0.0) {
+    // Noise estimate from the samples judged with the still threshold that stay below it (a
+    // contact does not inflate it; the first 10 samples are taken as they come); a plain mean
+    // until the time constant's worth of samples.
+    const bool warm = noise_count_ >= config_.noise_warmup_samples;
+    if (!motion_in_window && armed_ && (noise_count_ < 10 || last_magnitude_ <= theta_still)) {
+      ++noise_count_;
+      const double dt = history_.size() >= 2
+                            ? 1e-9 * static_cast<double>(history_.back().t - history_[history_.size() - 2].t)
+                            : 0.0;
+      const double alpha =
+          std::max(1.0 / static_cast<double>(noise_count_), std::min(1.0, dt / config_.noise_time_s));
+      noise_ms_ += alpha * (last_magnitude_ * last_magnitude_ - noise_ms_);
+    }
+    if (!warm) return event;
+  }
   const bool holdoff_over =
       !had_event_ || static_cast<double>(s.stamp_ns - last_event_ns_) >= config_.holdoff_s * 1e9;
   if (!armed_ && holdoff_over && last_magnitude_ < config_.rearm_fraction * theta) armed_ = true;
@@ -119,7 +148,7 @@ std::optional<CollisionEvent> CollisionDetector::update(const ProcessedSample& s
   e.measured_jump = denormalise(measured_now);
   e.magnitude = last_magnitude_;
   e.threshold = theta;
-  const bool beyond_moving = last_magnitude_ > config_.threshold_moving;
+  const bool beyond_moving = last_magnitude_ > theta_moving;
   if (pending_) {
     // Already holding one: only a crossing that motion cannot explain replaces it.
     if (beyond_moving) {

@@ -39,6 +39,7 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
   std::ostringstream os;
   // ArmState goes out at truth_rate_hz; ftwire-shape's collision test reads its `moving` flag:
   // 50 Hz keeps that flag within 20 ms of the arm (at 20 Hz, up to 50 ms late).
+  constexpr const char* kFilter = "{type: butterworth2, cutoff_hz: 20, rate_hz: 100}";  // the sensing filter
   os << "# Written by `ftwire demo` / `ftwire experiment`: every service on a private DDS domain.\n"
      << "dds: {domain_id: " << domain << "}\n"
      << "ftwire-sim:\n  mode: " << c.sim_mode << "\n  tick: 0.01\n"
@@ -60,11 +61,13 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
      << "    gravity: {mass_kg: 0.35, cog_m: [0, 0, 0.06]}\n"
      // The sensor was tared before the wire was grasped (its bias at that time is known).
      << "    tare: {bias: [0.012, -0.008, 0.004, 0.35, -0.22, 0.6]}\n"
-     << "    filter: {type: butterworth2, cutoff_hz: 20, rate_hz: 100}\n"
+     << "    filter: " << kFilter << "\n"
      << "ftwire-shape:\n  points: 41\n  nominal: {c: [" << w.c.x() << ", " << w.c.y() << ", " << w.c.z()
      << "], length: " << w.L << "}\n"
      << (c.gravity_models ? "  backend: loaded\n  line_density_kg_m: " + std::to_string(w.rho_a) + "\n" : "")
-     << (c.shape_collision_detector ? "" : "  collision: {enabled: false}\n");
+     // The collision detector's motion prediction passes through the sensing filter too.
+     << (c.shape_collision_detector ? "  collision: {prediction_filter: " + std::string(kFilter) + "}\n"
+                                    : "  collision: {enabled: false}\n");
   if (has("ftwire-identify")) {
     os << "ftwire-identify:\n  state_file: " << dir << "/identify-state.json\n"
        << "  estimator: {cost: " << c.identify_cost

@@ -3,5 +3,7 @@ ftwire_add_benchmark(bench_sensing SOURCES bench_sensing.cpp DEPS ftwire::sensin
 # simulator + sensing pipeline (+ shape backend / collision detector), no DDS.
 if(TARGET ftwire_sensing_sim AND TARGET ftwire_estimation)
   ftwire_add_benchmark(shape_accuracy SOURCES shape_accuracy.cpp DEPS ftwire::sensing_sim ftwire::estimation)
-  ftwire_add_benchmark(collision_study SOURCES collision_study.cpp DEPS ftwire::sensing_sim)
+  if(TARGET ftwire_control)
+    ftwire_add_benchmark(collision_study SOURCES collision_study.cpp DEPS ftwire::sensing_sim ftwire::control)
+  endif()
 endif()

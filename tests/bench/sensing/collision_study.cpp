@@ -34,7 +34,9 @@
 #include <vector>
 
 #include "ftwire/collision/scene.hpp"
+#include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/sensing/collision_detector.hpp"
+#include "ftwire/sensing/motion_alignment.hpp"
 #include "ftwire/sensing/sim_recording.hpp"
 
 namespace {
@@ -44,9 +46,13 @@ using ftwire::geometry::Pose;
 using ftwire::geometry::Vec3;
 using ftwire::geometry::Vec6;
 
+/// Where a detector's motion prediction comes from.
+enum class Prediction { kNone, kWeightless, kLoaded };
+
 struct Variant {
   sensing::CollisionConfig config;
   bool use_state_stamp = true;  ///< hint carries the arm state's stamp (late-flag handling)
+  Prediction prediction = Prediction::kNone;
   std::vector<std::int64_t> events;
   std::vector<bool> event_still_flag_in_motion;  ///< event while the flag said still but the arm moved
 };
@@ -156,6 +162,50 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // With the arm's motion predicted (sensing/motion_alignment.hpp, J from the weightless or the
+  // gravity-loaded model): the still threshold applies during motion too. Fixed thresholds, and
+  // noise-relative ones (z·σ_e over a floor).
+  for (Prediction pred : {Prediction::kWeightless, Prediction::kLoaded}) {
+    for (int k : {1, 3}) {
+      for (double th : {0.8, 1.0, 1.5, 2.0, 3.0}) {
+        Variant v;
+        v.config = sensing::CollisionConfig::for_wire(model.c(1), model.L);
+        v.config.average_samples = k;
+        v.config.threshold = th;
+        v.config.threshold_moving = 2.0 * th;
+        v.prediction = pred;
+        variants.push_back(v);
+      }
+    }
+  }
+  for (Prediction pred : {Prediction::kNone, Prediction::kLoaded}) {
+    for (int k : {1, 3}) {
+      for (double z : {4.0, 5.0, 6.0, 8.0}) {
+        for (double floor : {0.8, 1.0}) {
+          Variant v;
+          v.config = sensing::CollisionConfig::for_wire(model.c(1), model.L);
+          v.config.average_samples = k;
+          v.config.threshold = floor;
+          v.config.threshold_moving = 2.0 * floor;
+          v.config.noise_sigmas = z;
+          v.prediction = pred;
+          variants.push_back(v);
+        }
+      }
+    }
+  }
+  // Lower thresholds without a prediction (late-flag hold on), for comparison.
+  for (const auto& [th, thm] :
+       std::vector<std::pair<double, double>>{{1.0, 2.0}, {1.0, 3.0}, {1.5, 3.0}, {1.5, 4.5}}) {
+    for (int k : {1, 3}) {
+      Variant v;
+      v.config = sensing::CollisionConfig::for_wire(model.c(1), model.L);
+      v.config.average_samples = k;
+      v.config.threshold = th;
+      v.config.threshold_moving = thm;
+      variants.push_back(v);
+    }
+  }
   // The service's current defaults without the late-flag handling, for comparison.
   {
     Variant v;
@@ -175,6 +225,32 @@ int main(int argc, char** argv) {
   std::int64_t motion_start_ns = -1;
   std::vector<std::int64_t> onsets, clears, snaps, motion_starts;
   std::vector<std::pair<std::int64_t, std::int64_t>> episodes;
+  // One aligner per model; J whenever the arm moves.
+  sensing::MotionAlignmentConfig mac;
+  mac.filter = pc.filter;  // the prediction lags like the filtered measurement
+  sensing::MotionAligner aligner_weightless(mac), aligner_loaded(mac);
+  // J at the model's equilibrium for the arm's pose (control/motion_jacobian.hpp).
+  ftwire::control::MotionJacobian jacobian_loaded(model, {wc.wire.rho_a, world.gravity_base()});
+  ftwire::control::MotionJacobian jacobian_weightless(model, {});
+  Vec6 last_a = Vec6::Zero();
+  bool have_a = false;
+  bool prev_state_moving = false;
+  long j_failures = 0;
+  auto feed = [&](std::size_t i, const sensing::ProcessedSample& ps, const sensing::MotionHint& hint) {
+    if (auto ev = detectors[i].update(ps, hint)) {
+      variants[i].events.push_back(ev->stamp_ns);
+      const bool in_late = motion_start_ns >= 0 && ev->stamp_ns >= motion_start_ns &&
+                           ev->stamp_ns < motion_start_ns + 40'000'000;
+      variants[i].event_still_flag_in_motion.push_back(in_late);
+    }
+  };
+  auto feed_aligned = [&](Prediction pred, const std::vector<sensing::AlignedSample>& out) {
+    for (const auto& r : out)
+      for (std::size_t i = 0; i < variants.size(); ++i)
+        if (variants[i].prediction == pred) feed(i, r.sample, r.hint);
+  };
+  std::vector<sensing::AlignedSample> aligned;
+
   std::uint64_t seq = 0;
   long ticks = 0;
   long samples = 0;
@@ -222,21 +298,43 @@ int main(int argc, char** argv) {
       w.wrench = s.wrench;
       const sensing::ProcessedSample ps = pipeline.process(w);
       if (!sensing::is_valid(ps.flags) || !ps.wrench.allFinite()) continue;  // ftwire-shape drops them
+      last_a = ps.wrench;
+      have_a = true;
       for (std::size_t i = 0; i < variants.size(); ++i) {
+        if (variants[i].prediction != Prediction::kNone) continue;
         sensing::MotionHint hint;
         hint.arm_moving = flag_moving;
         if (variants[i].use_state_stamp) hint.state_stamp_ns = flag_stamp;
-        if (auto ev = detectors[i].update(ps, hint)) {
-          variants[i].events.push_back(ev->stamp_ns);
-          const bool in_late = motion_start_ns >= 0 && ev->stamp_ns >= motion_start_ns &&
-                               ev->stamp_ns < motion_start_ns + 40'000'000;
-          variants[i].event_still_flag_in_motion.push_back(in_late);
-        }
+        feed(i, ps, hint);
       }
+      aligned.clear();
+      aligner_weightless.add_sample(ps, aligned);
+      feed_aligned(Prediction::kWeightless, aligned);
+      aligned.clear();
+      aligner_loaded.add_sample(ps, aligned);
+      feed_aligned(Prediction::kLoaded, aligned);
     }
     if (ticks % arm_period_ticks == 0) {  // ArmState after this tick's samples
-      flag_moving = world.arm_state().moving;
+      const sim::ArmState as = world.arm_state();
+      flag_moving = as.moving;
       flag_stamp = world.time_ns();
+      for (Prediction pred : {Prediction::kWeightless, Prediction::kLoaded}) {
+        sensing::ArmMotionState st;
+        st.stamp_ns = flag_stamp;
+        st.b = as.b;
+        st.moving = as.moving;
+        auto& mj = pred == Prediction::kLoaded ? jacobian_loaded : jacobian_weightless;
+        if (have_a && (as.moving || prev_state_moving)) {
+          st.jacobian = mj.at(as.b, last_a);
+          if (!st.jacobian) ++j_failures;
+        } else {
+          mj.reset();
+        }
+        aligned.clear();
+        (pred == Prediction::kLoaded ? aligner_loaded : aligner_weightless).add_arm_state(st, aligned);
+        feed_aligned(pred, aligned);
+      }
+      prev_state_moving = as.moving;
     }
   };
 
@@ -280,10 +378,12 @@ int main(int argc, char** argv) {
       "motions, %zu contacts (%zu episodes, %d retreats), %zu snaps, collision-free %.2f h\n",
       preset.c_str(), wc.contact.preload, wc.contact.stiffness, wc.contact.max_force, sim_s / 60.0, wall,
       ticks, samples, motion_starts.size(), onsets.size(), episodes.size(), retreats, snaps.size(), free_h);
+  std::printf("model J failures (no prediction for that interval): %ld\n", j_failures);
   std::printf("contact wrench at onset, normalised |(tau L/c2, f L^2/c2)|: median %.2f, p90 %.2f, max %.2f\n",
               percentile(contact_hat, 0.5), percentile(contact_hat, 0.9), percentile(contact_hat, 1.0));
-  std::printf("%6s %2s %5s %5s %4s | %7s %7s %7s %6s | %6s %8s %6s %6s\n", "win_ms", "k", "th", "th_mv",
-              "hold", "d50_ms", "d90_ms", "dmax_ms", "missed", "FA", "FA_per_h", "FA_lat", "snapA");
+  std::printf("%6s %2s %5s %5s %4s %5s %3s | %7s %7s %7s %6s | %6s %8s %6s %6s | %5s %5s\n", "win_ms", "k",
+              "th", "th_mv", "hold", "pred", "z", "d50_ms", "d90_ms", "dmax_ms", "missed", "FA", "FA_per_h",
+              "FA_lat", "snapA", "sig_e", "th_now");
   for (const auto& v : variants) {
     std::vector<double> delays;
     int missed = 0;
@@ -317,11 +417,16 @@ int main(int argc, char** argv) {
       ++fa;
       if (v.event_still_flag_in_motion[i]) ++fa_late;
     }
-    std::printf("%6.0f %2d %5.1f %5.1f %4s | %7.0f %7.0f %7.0f %6d | %6d %8.2f %6d %6d\n",
-                v.config.window_s * 1e3, v.config.average_samples, v.config.threshold,
-                v.config.threshold_moving, v.use_state_stamp ? "yes" : "no", percentile(delays, 0.5),
-                percentile(delays, 0.9), percentile(delays, 1.0), missed, fa, fa / free_h, fa_late,
-                snap_alarms);
+    const char* pred = v.prediction == Prediction::kNone     ? "none"
+                       : v.prediction == Prediction::kLoaded ? "load"
+                                                             : "rod";
+    const auto& det = detectors[static_cast<std::size_t>(&v - variants.data())];
+    std::printf(
+        "%6.0f %2d %5.1f %5.1f %4s %5s %3.0f | %7.0f %7.0f %7.0f %6d | %6d %8.2f %6d %6d | %5.2f %5.2f\n",
+        v.config.window_s * 1e3, v.config.average_samples, v.config.threshold, v.config.threshold_moving,
+        v.use_state_stamp ? "yes" : "no", pred, v.config.noise_sigmas, percentile(delays, 0.5),
+        percentile(delays, 0.9), percentile(delays, 1.0), missed, fa, fa / free_h, fa_late, snap_alarms,
+        det.noise_rms(), det.current_threshold());
   }
   return 0;
 }

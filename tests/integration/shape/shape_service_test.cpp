@@ -11,10 +11,12 @@
 #include <wire_msgs/msg/WireShapePubSubTypes.h>
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
 
+#include <algorithm>
 #include <functional>
 #include <limits>
 #include <map>
 
+#include "ftwire/control/forward_model.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
@@ -22,7 +24,9 @@
 #include "ftwire/estimation/analytic_backend.hpp"
 #include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
+#include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/metric.hpp"
 #include "ftwire/test/domains.hpp"
 #include "service_harness.hpp"
 
@@ -254,7 +258,7 @@ TEST_F(ShapeService, ModelResidualAlarmAndCollisionEvents) {
   publish_params(published_params());
   start_service(
       "  monitor: {sustain_s: 0.2, clear_s: 0.2, translation_threshold_m: 0.02}\n"
-      "  collision: {window_s: 0.05, threshold: 1.0, holdoff_s: 0.2}\n");
+      "  collision: {window_s: 0.05, threshold: 1.0, holdoff_s: 0.2, noise_sigmas: 0}\n");
   ASSERT_TRUE(
       wait_until([&] { return service_->stderr_text().find("L = 0.63 m") != std::string::npos; }, 10s));
   const auto s = roundtrip(kA);
@@ -305,6 +309,105 @@ TEST_F(ShapeService, ModelResidualAlarmAndCollisionEvents) {
   EXPECT_NEAR(jump(3), 3.0, 1e-6) << jump.transpose();
   EXPECT_LT((jump - (hit - kA)).norm(), 1e-6);
   EXPECT_GT(ev.value(), 1.0);
+}
+
+/// A fast gripper motion whose wire states are the model's equilibria along it (weightless rod,
+/// the published parameters), stamped on one clock with arm states every 10 ms: 300 ms of motion
+/// changing the wrench by 0.3 normalised units per 50 ms window, then a step of `hit` (N) in f2
+/// `hit_at_ms` after the motion's start (0 = none). Returns the COLLISION events received.
+std::vector<wire_msgs::msg::Event> run_explained_motion(
+    dds::Publisher<wire_msgs::msg::WireStatePubSubType>& states,
+    dds::Publisher<wire_msgs::msg::ArmStatePubSubType>& arms,
+    dds::Subscriber<wire_msgs::msg::EventPubSubType>& events, double hit, int hit_at_ms) {
+  const rod::WireParams p = published_params();
+  const Vec6 a0 = rod::denormalise(p, (Vec6() << 0.3, 1.0, -0.4, 1.5, 3.0, -1.0).finished());
+  const control::ModelPoint m0 = control::evaluate_model(p, {}, a0, true, false);
+  EXPECT_TRUE(m0.ok) << m0.error;
+  // Twist rate V (body, rad/s and m/s) scaled so that 50 ms of motion moves a by 0.3 units.
+  Vec6 V = m0.jacobian * rod::denormalise(p, (Vec6() << 0.2, -0.5, 0.3, 1.0, -1.0, 0.6).finished());
+  V *= 0.3 / rod::distance(p, a0, a0 + m0.jacobian.lu().solve(V * 0.05));
+  auto b_at = [&](double t) { return m0.tip * geometry::exp_se3(V * std::clamp(t, 0.0, 0.3)); };
+  const std::int64_t t0 = dds::now_ns();
+  Vec6 seed = a0;
+  std::uint64_t seq = 1000;
+  events.take_all();
+  for (int ms = -100; ms <= 500; ms += 5) {
+    const double t = 1e-3 * ms;
+    std::string error;
+    const auto a = control::model_equilibrium(p, {}, b_at(t), seed, &error);
+    EXPECT_TRUE(a) << error;
+    if (!a) break;
+    seed = *a;
+    Vec6 w = *a;
+    if (hit_at_ms > 0 && ms >= hit_at_ms) w(4) += hit;
+    wire_msgs::msg::WireState m;
+    m.header().stamp(dds::to_msg_time(t0 + ms * 1'000'000LL));
+    m.header().frame_id("base_wire");
+    m.a(dds::to_array(w));
+    m.source("test");
+    m.seq(++seq);
+    states.publish(m);
+    if (ms % 10 == 0) {  // the arm state of this tick, after its wire state
+      wire_msgs::msg::ArmState as;
+      as.header().stamp(dds::to_msg_time(t0 + ms * 1'000'000LL));
+      as.base_world(dds::to_msg(geometry::Pose::Identity()));
+      as.b(dds::to_msg(b_at(t)));
+      as.second_world(dds::to_msg(b_at(t)));
+      as.moving(ms >= 0 && ms < 300);
+      arms.publish(as);
+    }
+    std::this_thread::sleep_for(2ms);
+  }
+  std::this_thread::sleep_for(1s);
+  std::vector<wire_msgs::msg::Event> out;
+  for (auto& e : events.take_all())
+    if (e.kind() == wire_msgs::msg::Event_Constants::COLLISION) {
+      e.text(e.text() + " at " +
+             std::to_string(1e-6 * static_cast<double>(dds::from_msg_time(e.header().stamp()) - t0)) +
+             " ms of the motion");
+      out.push_back(e);
+    }
+  return out;
+}
+
+TEST_F(ShapeService, CollisionDetectionSubtractsTheArmsMotion) {
+  // threshold 0.1 / threshold_moving 0.2 (normalised; the states are noise-free): the motion alone
+  // (0.3 units per window) crosses both, so only a correct J⁻¹·δb of the measured b keeps it quiet.
+  publish_params(published_params());
+  start_service(
+      "  monitor: {enabled: false}\n"
+      "  collision: {threshold: 0.1, threshold_moving: 0.2, average_samples: 1, holdoff_s: 0.2, "
+      "noise_sigmas: 0}\n");
+  ASSERT_TRUE(
+      wait_until([&] { return service_->stderr_text().find("L = 0.63 m") != std::string::npos; }, 10s));
+  ASSERT_TRUE(arm_->wait_for_readers(1, 20s));
+  ASSERT_TRUE(events_->wait_for_writers(1, 20s));
+  auto quiet = run_explained_motion(*states_, *arm_, *events_, 0.0, 0);
+  EXPECT_TRUE(quiet.empty()) << quiet.size() << " event(s), first: " << (quiet.empty() ? "" : quiet[0].text())
+                             << "\n"
+                             << service_->stderr_text();
+  // A contact of 0.14 N in f2 (0.2 units) 150 ms into the motion: one event, with the jump.
+  auto hit = run_explained_motion(*states_, *arm_, *events_, 0.14, 150);
+  ASSERT_EQ(hit.size(), 1U) << service_->stderr_text();
+  EXPECT_NE(hit[0].text().find("motion subtracted"), std::string::npos) << hit[0].text();
+  EXPECT_NEAR(dds::from_array(hit[0].wrench_jump())(4), 0.14, 0.02) << hit[0].text();
+  EXPECT_NE(hit[0].text().find("at 150.0"), std::string::npos)
+      << "the contact's first sample: " << hit[0].text();
+}
+
+TEST_F(ShapeService, WithoutMotionPredictionTheSameMotionRaisesACollision) {
+  // The control case of the test above: the motion is not explained away by itself.
+  publish_params(published_params());
+  start_service(
+      "  monitor: {enabled: false}\n"
+      "  collision: {threshold: 0.1, threshold_moving: 0.2, average_samples: 1, holdoff_s: 0.2, "
+      "noise_sigmas: 0, "
+      "predict_motion: false}\n");
+  ASSERT_TRUE(
+      wait_until([&] { return service_->stderr_text().find("L = 0.63 m") != std::string::npos; }, 10s));
+  ASSERT_TRUE(arm_->wait_for_readers(1, 20s));
+  ASSERT_TRUE(events_->wait_for_writers(1, 20s));
+  EXPECT_FALSE(run_explained_motion(*states_, *arm_, *events_, 0.0, 0).empty());
 }
 
 TEST_F(ShapeService, LoadedBackendFollowsTheBaseOrientation) {
@@ -369,7 +472,15 @@ TEST(ShapeServiceConfig, BadConfigIsOneLineNamingTheKeyAndExit2) {
            {"ftwire-shape:\n  line_density_kg_m: -1\n", "ftwire-shape.line_density_kg_m"},
            {"ftwire-shape:\n  gravity_world: [0, -9.8]\n", "ftwire-shape.gravity_world"},
            {"ftwire-shape:\n  base_orientation_world: [2, 0, 0, 0]\n", "ftwire-shape.base_orientation_world"},
-           {"ftwire-shape:\n  monitor: {sustain: 1}\n", "ftwire-shape.monitor.sustain"}}) {
+           {"ftwire-shape:\n  monitor: {sustain: 1}\n", "ftwire-shape.monitor.sustain"},
+           {"ftwire-shape:\n  collision: {noise_sigmas: -1}\n", "ftwire-shape.collision.noise_sigmas"},
+           {"ftwire-shape:\n  collision: {noise_warmup_samples: 2.5}\n",
+            "ftwire-shape.collision.noise_warmup_samples"},
+           {"ftwire-shape:\n  collision: {max_wait_s: 0}\n", "ftwire-shape.collision.max_wait_s"},
+           {"ftwire-shape:\n  collision: {prediction_filter: {type: magic}}\n",
+            "ftwire-shape.collision.prediction_filter.type"},
+           {"ftwire-shape:\n  collision: {prediction_filter: {type: butterworth2, cutoff_hz: 60}}\n",
+            "ftwire-shape.collision.prediction_filter"}}) {
     const std::string path = write_config("shape-bad", text);
     const auto [rc, err] = run_to_exit({binary("ftwire-shape"), "--config", path});
     EXPECT_EQ(rc, 2) << text << err;

@@ -1,5 +1,6 @@
 ftwire_add_gtest(test_sensing
   SOURCES test_processing.cpp test_pipeline.cpp test_calibration.cpp test_detectors.cpp
+    test_motion_alignment.cpp
   DEPS ftwire::sensing ftwire::rod LABELS unit TIMEOUT 60)
 ftwire_add_gtest(test_sensing_netft
   SOURCES test_netft.cpp

@@ -209,6 +209,54 @@ TEST(CollisionDetector, ArmMotionExplainedByPredictionOrLargerThreshold) {
   }
 }
 
+TEST(CollisionDetector, NoiseRelativeThresholdFollowsTheSensorsNoise) {
+  // Two sensors, 10× apart in noise. With z = 6 the threshold settles at z·σ_e, σ_e the RMS of
+  // |e| = |w(t) − w(t − 50 ms)| (normalised): √(Σ_i 2σ_i²) for white noise σ_i per axis.
+  CollisionConfig c = nitinol();
+  c.threshold = 0.3;  // floor
+  c.threshold_moving = 0.6;
+  c.noise_sigmas = 6.0;
+  c.noise_warmup_samples = 200;
+  const Vec6 step = (Vec6() << 0.0, 0.0, 0.0, 0.0, 0.16, 0.0).finished();  // 0.16 N ≈ 1.95 units
+  for (double sigma : {0.002, 0.02}) {                                     // N·m and N per axis
+    CollisionDetector d(c);
+    Stream st;
+    st.noise = std::normal_distribution<double>(0.0, sigma);
+    const double expected_sigma_e = std::sqrt(2.0 * 3.0 *
+                                              (sigma * sigma / (c.torque_scale_nm * c.torque_scale_nm) +
+                                               sigma * sigma / (c.force_scale_n * c.force_scale_n)));
+    int events = 0;
+    int warmup_events = 0;
+    for (int k = 0; k < 6000; ++k) {  // 60 s at 100 Hz: a big step during warm-up, a step at 50 s
+      const std::int64_t t = k * 10 * kMs;
+      Vec6 extra = Vec6::Zero();
+      if (k >= 100 && k < 150) extra(3) = 1.0;  // 1 N ≈ 12 units, before warm-up ends (200)
+      if (k >= 5000) extra += step;
+      const auto e = d.update(ps(t, st.at(extra)));
+      if (e && k < 200) ++warmup_events;
+      if (e && k >= 200 && k < 5000) ++events;
+      if (k == 4999) {
+        EXPECT_NEAR(d.noise_rms(), expected_sigma_e, 0.2 * expected_sigma_e) << sigma;
+        EXPECT_NEAR(d.current_threshold(), std::max(c.threshold, 6.0 * d.noise_rms()), 1e-12);
+      }
+      if (k == 5000) {
+        if (sigma < 0.01) {
+          EXPECT_TRUE(e) << "1.95 units against θ ≈ " << d.current_threshold();
+        } else {
+          EXPECT_FALSE(e) << "1.95 units against θ ≈ " << d.current_threshold();
+        }
+      }
+    }
+    EXPECT_EQ(warmup_events, 0) << "no event before the noise is known";
+    EXPECT_EQ(events, 0) << "false alarms on noise, σ = " << sigma;
+  }
+  c.noise_sigmas = -1.0;
+  EXPECT_TRUE(c.validate());
+  c.noise_sigmas = 6.0;
+  c.noise_time_s = 0.0;
+  EXPECT_TRUE(c.validate());
+}
+
 TEST(CollisionDetector, MotionThatJustEndedKeepsTheMovingThreshold) {
   // The arm moves (no prediction) and stops; the wire is at rest afterwards. The jump over the
   // 50 ms window right after the stop still spans the motion (≈ 2.4 units < threshold_moving)

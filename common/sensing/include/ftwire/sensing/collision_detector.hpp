@@ -21,9 +21,19 @@
 /// also cross threshold_moving is held until an arm state at least as new as the sample
 /// arrives: still → the event is emitted (stamped with the crossing sample), moving → dropped
 /// (the motion may explain it). A crossing of threshold_moving is emitted at once.
+/// Noise-relative thresholds (noise_sigmas = z > 0): the thresholds above are floors, raised to
+///   θ = max(threshold, z·σ_e),  θ_moving = threshold_moving · θ / threshold,
+/// with σ_e the RMS of |e| over the samples judged with the still threshold (arm still, or its
+/// motion predicted) that stayed below θ (all of the first 10), averaged with time constant
+/// noise_time_s. Why: the
+/// normalised units scale with the wire's stiffness, not with the sensor's noise, so one fixed
+/// θ is either blind on a stiff wire (the 3 mm Nitinol's noise is 0.12 units) or raises alarms
+/// on a soft one (the 2 mm wire's is 0.6). Until noise_warmup_samples have been averaged, no
+/// event is raised.
 /// Samples with a flag of ignore_flags are skipped (default: non-finite, spike, stale, no
 /// orientation), so an isolated spike never raises a collision; a genuine step passes the
 /// spike test after about spike_window/2 samples, which bounds the detection delay.
+#include <cmath>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -42,10 +52,13 @@ struct CollisionConfig {
   /// Arm moving without a prediction, normalised; also applies until window_s after such motion
   /// (the jump over the window still contains it).
   double threshold_moving = 3.0;
-  double rearm_fraction = 0.5;  ///< re-arm below this fraction of θ (0, 1]
-  double holdoff_s = 0.5;       ///< minimum time between two events, s
-  int average_samples = 1;      ///< k ≥ 1: samples averaged at each end of the jump (noise ÷ √k)
-  double max_hold_s = 0.1;      ///< a held still-threshold crossing is emitted after this long anyway, s
+  double rearm_fraction = 0.5;     ///< re-arm below this fraction of θ (0, 1]
+  double holdoff_s = 0.5;          ///< minimum time between two events, s
+  int average_samples = 1;         ///< k ≥ 1: samples averaged at each end of the jump (noise ÷ √k)
+  double max_hold_s = 0.1;         ///< a held still-threshold crossing is emitted after this long anyway, s
+  double noise_sigmas = 0.0;       ///< z of the noise-relative thresholds; 0 = fixed thresholds
+  double noise_time_s = 10.0;      ///< time constant of the noise estimate σ_e, s
+  int noise_warmup_samples = 100;  ///< samples averaged before the first event (z > 0)
   std::uint32_t ignore_flags = kFlagNonFinite | kFlagSpike | kFlagStale | kFlagNoOrientation;
 
   /// Scales from the wire's bending stiffness c2 (N·m²) and length L (m).
@@ -83,6 +96,10 @@ class CollisionDetector {
   std::optional<CollisionEvent> update(const ProcessedSample& s, const MotionHint& hint = {});
   /// Latest unexplained jump magnitude |e| (normalised), for tuning/plots.
   [[nodiscard]] double last_magnitude() const { return last_magnitude_; }
+  /// Current noise estimate σ_e (normalised; 0 until a sample has been averaged).
+  [[nodiscard]] double noise_rms() const { return std::sqrt(noise_ms_); }
+  /// Still threshold in use: max(threshold, z·σ_e), or threshold when z = 0.
+  [[nodiscard]] double current_threshold() const;
   void reset();
 
  private:
@@ -101,6 +118,8 @@ class CollisionDetector {
   std::int64_t last_event_ns_ = 0;
   bool had_event_ = false;
   double last_magnitude_ = 0.0;
+  double noise_ms_ = 0.0;  ///< running mean of |e|² (normalised²)
+  long noise_count_ = 0;
   /// Stamp of the last sample with the arm moving and no prediction: until the window has passed
   /// it, the jump spans motion and is judged with threshold_moving.
   std::optional<std::int64_t> last_unpredicted_motion_ns_;
