@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/dds/convert.hpp"
@@ -214,13 +215,17 @@ void ShapeService::on_arm(const wire_msgs::msg::ArmState& m) {
       load.line_density_kg_m = line_density_kg_m_;
       load.gravity_base = (a.base_R ? *a.base_R : base_R_config_).transpose() * gravity_world_;
     }
-    if (!motion_jacobian_ || generation != motion_jacobian_generation_ ||
-        load.gravity_base != motion_jacobian_gravity_) {
-      motion_jacobian_ = std::make_unique<control::MotionJacobian>(params, load);  // both validated
+    if (motion_jacobian_generation_ != generation || load.gravity_base != motion_jacobian_gravity_) {
+      try {
+        motion_jacobian_ = std::make_unique<control::MotionJacobian>(params, load);
+      } catch (const std::invalid_argument& e) {  // params and gravity are validated: not expected
+        motion_jacobian_.reset();
+        ctx_->health->set_error(std::string("motion prediction off: ") + e.what());
+      }
       motion_jacobian_generation_ = generation;
       motion_jacobian_gravity_ = load.gravity_base;
     }
-    st.jacobian = motion_jacobian_->at(a.b, *a_latest);
+    if (motion_jacobian_) st.jacobian = motion_jacobian_->at(a.b, *a_latest);
     if (!st.jacobian) jacobian_failures_.fetch_add(1, std::memory_order_relaxed);
   } else if (motion_jacobian_) {
     motion_jacobian_->reset();

@@ -129,7 +129,7 @@ class ShapeService final : public service::Service {
   // ArmState callback only: the motion Jacobian for the current parameters and gravity.
   bool prev_arm_moving_ = false;
   std::unique_ptr<control::MotionJacobian> motion_jacobian_;
-  std::uint64_t motion_jacobian_generation_ = 0;
+  std::optional<std::uint64_t> motion_jacobian_generation_;  ///< params it was built for
   geometry::Vec3 motion_jacobian_gravity_ = geometry::Vec3::Zero();
   std::unique_ptr<dds::Publisher<wire_msgs::msg::WireShapePubSubType>> shape_pub_;
   std::unique_ptr<dds::Publisher<visualization_msgs::msg::MarkerPubSubType>> marker_pub_;

@@ -5,7 +5,10 @@
 #include <benchmark/benchmark.h>
 
 #include "ftwire/control/control_law.hpp"
+#include "ftwire/control/forward_model.hpp"
+#include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/control/safety.hpp"
+#include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/sim/presets.hpp"
 
@@ -45,5 +48,28 @@ BENCHMARK(BM_StepLoaded)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepLoadedShoot)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// The collision detector's motion Jacobian (motion_jacobian.hpp), evaluated by ftwire-shape for
+// every arm state while the arm moves (50 Hz in the demo): a 20 ms step of a 0.15 m/s, 1 rad/s
+// motion from the previous pose (warm start), then J at the new equilibrium.
+void motion_jacobian(benchmark::State& st, bool loaded) {
+  const Setup s;
+  const Loading load = loaded ? s.load : Loading{};
+  const ModelPoint m0 = evaluate_model(s.p, load, s.a, false, false);
+  const Vec6 step = (Vec6() << 0.02, -0.01, 0.01, 0.003, -0.002, 0.001).finished();  // rad, m per 20 ms
+  MotionJacobian mj(s.p, load);
+  Pose b = m0.tip;
+  (void)mj.at(b, s.a);
+  int k = 0;
+  for (auto _ : st) {
+    // Back and forth over 10 steps, so the configuration stays near a.
+    b = b * geometry::exp_se3(((k++ / 10) % 2 == 0 ? 1.0 : -1.0) * step);
+    benchmark::DoNotOptimize(mj.at(b, s.a));
+  }
+}
+void BM_MotionJacobianWeightless(benchmark::State& st) { motion_jacobian(st, false); }
+void BM_MotionJacobianLoaded(benchmark::State& st) { motion_jacobian(st, true); }
+BENCHMARK(BM_MotionJacobianWeightless)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MotionJacobianLoaded)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

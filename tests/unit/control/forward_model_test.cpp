@@ -17,26 +17,12 @@
 #include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/wire_from_params.hpp"
+#include "heavy_wire.hpp"
 
 namespace ftwire::control {
 namespace {
 
-/// Nitinol 3 mm, 0.82 m: the heavy wire of the experiments (ρA ≈ 0.0545 kg/m).
-struct Heavy {
-  rod::WireParams p;
-  Loading load;
-  Heavy() {
-    const sim::Wire w = sim::preset("nitinol-3mm-820");
-    p.c = w.c;
-    p.L = w.L;
-    p.radius = w.radius;
-    load.line_density_kg_m = w.rho_a;
-    load.gravity_base = Vec3(0.0, 0.0, -sim::kStandardGravity);
-  }
-  [[nodiscard]] Vec6 a(double t1, double t2, double t3, double f1, double f2, double f3) const {
-    return rod::denormalise(p, (Vec6() << t1, t2, t3, f1, f2, f3).finished());
-  }
-};
+using Heavy = test::HeavyWire;
 
 double pose_gap(const Pose& x, const Pose& y) { return geometry::log_se3(x.inverse() * y).norm(); }
 

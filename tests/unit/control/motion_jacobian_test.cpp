@@ -11,23 +11,12 @@
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "heavy_wire.hpp"
 
 namespace ftwire::control {
 namespace {
 
-struct Heavy {  // Nitinol 3 mm, 0.82 m, gravity along −z of the base wire frame
-  rod::WireParams p;
-  Loading load;
-  Heavy() {
-    const sim::Wire w = sim::preset("nitinol-3mm-820");
-    p.c = w.c;
-    p.L = w.L;
-    p.radius = w.radius;
-    load.line_density_kg_m = w.rho_a;
-    load.gravity_base = Vec3(0.0, 0.0, -sim::kStandardGravity);
-  }
-  [[nodiscard]] Vec6 a(const Vec6& a_hat) const { return rod::denormalise(p, a_hat); }
-};
+using Heavy = test::HeavyWire;
 
 const Vec6 kAHat = (Vec6() << 0.3, 1.0, -0.4, 1.5, 3.0, -1.0).finished();  // normalised
 
