@@ -3,12 +3,13 @@
 /// (δa = J⁻¹·δb, the collision detector's motion prediction, sensing/motion_alignment.hpp).
 ///
 /// Why at the model's equilibrium for the measured pose b, not at the measured wrench: J is
-/// steep in a. On the 3 mm Nitinol wire (0.82 m, gravity on) an uncalibrated sensor's bias of
-/// 0.6 N in f1 (of 17 N) turns J⁻¹·δb around in three of six axes, while J at the equilibrium
-/// for b predicts the true change to ≈ 5 %. The gripper pose comes from the arm's kinematics (or
-/// motion capture) and is far better known than the wrench. The first equilibrium of a motion is
-/// seeded with the measured wrench (it picks the branch the wire is on), later ones with the
-/// previous equilibrium (warm start: one or two Newton steps).
+/// steep in a: in a development run of collision_study on the 3 mm Nitinol wire (0.82 m, gravity
+/// on, uncalibrated sensor), a bias of 0.6 N in f1 (of 17 N) turned J⁻¹·δb around in three of six
+/// axes, while J at the equilibrium for b followed the true change. motion_jacobian_test checks
+/// that J from a biased seed is the J of the equilibrium and that J⁻¹·δb is right to second
+/// order. The gripper pose comes from the arm's kinematics (or motion capture) and is far better
+/// known than the wrench. The first equilibrium of a motion is seeded with the measured wrench
+/// (it picks the branch the wire is on), later ones with the previous equilibrium (warm start).
 #include <optional>
 #include <string>
 
