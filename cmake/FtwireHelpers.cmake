@@ -32,13 +32,14 @@ function(ftwire_add_library name)
   target_compile_options(ftwire_${name} PRIVATE ${FTWIRE_WARNINGS})
 endfunction()
 
-# ftwire_add_executable(<name> SOURCES ... DEPS ...): binary bin/<name>.
+# ftwire_add_executable(<name> SOURCES ... DEPS ...): binary bin/<name>, not installed (services
+# and the CLI install themselves with install(TARGETS) in their CMakeLists; test and study
+# programs are never installed).
 function(ftwire_add_executable name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS})
   target_compile_options(${name} PRIVATE ${FTWIRE_WARNINGS})
-  install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
 # Real measurements (shared/data) used by some tests: beside the checkout, or where

@@ -1,6 +1,6 @@
-# ftwire::control — the closed-loop controller. Needs common/rod and common/sim (the gravity-loaded
-# model), configured after this folder (alphabetical order): test the skip list.
-if("rod" IN_LIST FTWIRE_SKIP_PARTS OR "sim" IN_LIST FTWIRE_SKIP_PARTS)
+# ftwire::control — the closed-loop controller. Needs common/rod (weightless and loaded model),
+# configured after this folder (alphabetical order): test the skip list.
+if("rod" IN_LIST FTWIRE_SKIP_PARTS)
   return()
 endif()
 ftwire_add_library(control
@@ -20,4 +20,4 @@ ftwire_add_library(control
     src/runner.cpp
     src/experiment_pairs.cpp
     src/forward_model.cpp
-  DEPS ftwire::rod ftwire::sim ftwire::geometry Eigen3::Eigen)
+  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen)

@@ -1,11 +1,11 @@
 # ftwire::estimation — shape estimation backends behind one interface (analytic Kirchhoff model
 # now, the learned SnCAE decoder later), the WireState flag encoding shared by producers and
 # consumers, and a latest-value mailbox. No DDS: services/shape_estimation wires it to topics.
-# Needs common/rod and common/sim (the loaded backend), which are added after this folder
-# (alphabetical order): test the skip list.
-if("rod" IN_LIST FTWIRE_SKIP_PARTS OR "sim" IN_LIST FTWIRE_SKIP_PARTS)
+# Needs common/rod (weightless and loaded model), which is added after this folder (alphabetical
+# order): test the skip list.
+if("rod" IN_LIST FTWIRE_SKIP_PARTS)
   return()
 endif()
 ftwire_add_library(estimation
   SOURCES src/shape_backend.cpp src/analytic_backend.cpp src/wire_state_flags.cpp src/loaded_backend.cpp
-  DEPS ftwire::rod ftwire::sim ftwire::geometry Eigen3::Eigen Threads::Threads)
+  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen Threads::Threads)

@@ -22,7 +22,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../rod/CMakeLists.txt)
       src/sample.cpp
       src/status.cpp
       src/uncertainty.cpp
-    DEPS ftwire::rod ftwire::sim ftwire::geometry Eigen3::Eigen
+    DEPS ftwire::rod ftwire::random ftwire::geometry Eigen3::Eigen
     PRIVATE_DEPS nlohmann_json::nlohmann_json)
 else()
   message(STATUS "ftwire: identification skipped (ftwire::rod not available yet)")

@@ -18,12 +18,7 @@ function(_ftwire_planning_link_rod dir)
     if(_rod_sources MATCHES "shape_fit")
       target_compile_definitions(ftwire_planning PUBLIC FTWIRE_ROD_HAS_SHAPE_FIT=1)
     endif()
-    # The gravity-loaded model needs the simulator's loaded rod (common/sim).
-    if(TARGET ftwire_sim)
-      target_sources(ftwire_planning PRIVATE ${dir}/src/loaded_rod_model.cpp ${dir}/src/heavy_problem.cpp)
-      target_link_libraries(ftwire_planning PUBLIC ftwire_sim)
-      target_compile_definitions(ftwire_planning PUBLIC FTWIRE_PLANNING_HAS_SIM=1)
-    endif()
+    target_sources(ftwire_planning PRIVATE ${dir}/src/heavy_problem.cpp)
   endif()
 endfunction()
 # Arguments of a deferred call are expanded when it runs: bake the folder in now.

@@ -4,6 +4,8 @@ ftwire_add_library(rod
     src/metric.cpp
     src/stability.cpp
     src/forward.cpp
+    src/loaded_step.cpp
+    src/integrator.cpp
     src/shooting.cpp
     src/shape_fit.cpp
     src/cvode_integrator.cpp

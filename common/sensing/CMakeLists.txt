@@ -31,13 +31,3 @@ if(TARGET ftwire_rod)
   add_library(ftwire::sensing_rod ALIAS ftwire_sensing_rod)
   target_link_libraries(ftwire_sensing_rod INTERFACE ftwire::sensing ftwire::rod)
 endif()
-
-# In-process simulator recordings (calibration from the simulator, accuracy and collision
-# studies): only when the simulator and the rod model exist.
-# (common/sim is configured after common/sensing: test for its folder, not its target.)
-if(TARGET ftwire_rod AND EXISTS ${CMAKE_SOURCE_DIR}/common/sim/CMakeLists.txt AND NOT "sim" IN_LIST FTWIRE_SKIP_PARTS)
-  # Header-only (sim_recording.hpp), so the CLI (which links sensing, rod and sim) can use it.
-  add_library(ftwire_sensing_sim INTERFACE)
-  add_library(ftwire::sensing_sim ALIAS ftwire_sensing_sim)
-  target_link_libraries(ftwire_sensing_sim INTERFACE ftwire::sensing ftwire::sim ftwire::rod)
-endif()

@@ -4,7 +4,7 @@
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
-        <transport_id>ftwire_udp</transport_id>
+        <transport_id>ftwire_udp_only</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>1048576</sendBufferSize>
         <receiveBufferSize>1048576</receiveBufferSize>
@@ -12,7 +12,7 @@
     </transport_descriptors>
     <participant profile_name="ftwire_participant_udp" is_default_profile="true">
       <rtps>
-        <userTransports><transport_id>ftwire_udp</transport_id></userTransports>
+        <userTransports><transport_id>ftwire_udp_only</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>

@@ -5,3 +5,4 @@ endif()
 ftwire_add_executable(ftwire-arm SOURCES main.cpp arm_config.cpp dds_driver.cpp arm_service.cpp
   DEPS ftwire::service ftwire::control ftwire::estimation ftwire::dds Threads::Threads)
 target_include_directories(ftwire-arm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+install(TARGETS ftwire-arm RUNTIME DESTINATION bin)

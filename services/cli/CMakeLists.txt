@@ -36,3 +36,6 @@ endif()
 ftwire_add_executable(ftwire SOURCES main.cpp ${commands} demo/report.cpp ${system_sources}
   DEPS ${FTWIRE_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+install(TARGETS ftwire RUNTIME DESTINATION bin)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/dds/ DESTINATION share/ftwire/dds FILES_MATCHING PATTERN "*.xml")
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/scenes/ DESTINATION share/ftwire/scenes FILES_MATCHING PATTERN "*.yaml")

@@ -4,3 +4,4 @@ if(NOT TARGET ftwire_identification)
 endif()
 ftwire_add_executable(ftwire-identify SOURCES main.cpp identify_service.cpp
   DEPS ftwire::service ftwire::identification ftwire::estimation ftwire::dds nlohmann_json::nlohmann_json)
+install(TARGETS ftwire-identify RUNTIME DESTINATION bin)

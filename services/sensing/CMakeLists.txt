@@ -4,3 +4,4 @@ if(NOT TARGET ftwire_estimation)
 endif()
 ftwire_add_executable(ftwire-sensing SOURCES main.cpp sensing_service.cpp
   DEPS ftwire::service ftwire::sensing ftwire::estimation ftwire::dds yaml-cpp)
+install(TARGETS ftwire-sensing RUNTIME DESTINATION bin)

@@ -11,3 +11,8 @@ if(CLANG_TIDY AND GIT AND FTWIRE_LINT_TIDY)
   add_test(NAME lint_clang_tidy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check.sh tidy ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
   set_tests_properties(lint_clang_tidy PROPERTIES LABELS lint TIMEOUT 1500 RUN_SERIAL TRUE)
 endif()
+# Layering: robot-side libraries and services never depend on the simulator (DESIGN.md §2).
+if(GIT)
+  add_test(NAME lint_layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check.sh layering ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint_layering PROPERTIES LABELS lint TIMEOUT 60)
+endif()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Lint gate for project code (never generated code): clang-format or clang-tidy.
-# Usage: check.sh format|tidy <source_dir> <build_dir>
+# Lint gate for project code (never generated code): clang-format, clang-tidy, or the layering rule.
+# Usage: check.sh format|tidy|layering <source_dir> <build_dir>
 set -euo pipefail
 mode=$1; src=$2; build=$3
 cd "$src"
@@ -24,5 +24,20 @@ case "$mode" in
     printf '%s\n' "${tus[@]}" | xargs -P 2 -n 4 clang-tidy -p "$build" --quiet 2> >(grep -v -E '^[0-9]+ warnings? generated|^Suppressed|^Use -header-filter' >&2)
     echo "clang-tidy: ${#tus[@]} translation units clean"
     ;;
-  *) echo "usage: check.sh format|tidy <src> <build>" >&2; exit 2 ;;
+  layering)
+    # Code that runs on the robot never depends on the simulator (DESIGN.md §2): no library in
+    # common/ other than common/sim, and no service other than ftwire-sim and the operator CLI,
+    # may include a ftwire/sim/ header or link ftwire::sim.
+    bad=$( (git ls-files --cached --others --exclude-standard -- 'common/*' 'services/*' \
+              | grep -v -E '^(common/sim/|services/sim/|services/cli/)' \
+              | grep -E '(\.(cpp|hpp)|CMakeLists\.txt)$' \
+              | while read -r f; do [ -f "$f" ] && grep -l -E '#include "ftwire/sim/|ftwire::sim\b|ftwire_sim\b' "$f"; done) || true)
+    if [ -n "$bad" ]; then
+      echo "layering: robot-side code depends on common/sim:" >&2
+      printf '  %s\n' $bad >&2
+      exit 1
+    fi
+    echo "layering: no robot-side library or service depends on common/sim"
+    ;;
+  *) echo "usage: check.sh format|tidy|layering <src> <build>" >&2; exit 2 ;;
 esac

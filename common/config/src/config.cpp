@@ -1,33 +1,109 @@
 #include "ftwire/config/config.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 
 namespace ftwire::config {
+namespace {
+
+/// `s` on one line: control characters as escapes (\n, \r, \t, \xNN), so that an error
+/// message stays one line whatever the file holds (values quoted from block scalars, keys with
+/// newlines, file names).
+std::string one_line(const std::string& s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xfu];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
+ConfigError file_error(const std::string& file, const std::string& what) {
+  return ConfigError(one_line("config error: " + file + ": " + what));
+}
+
+/// Why `text` is not a YAML character stream in UTF-8, with its line; nothing when it is. YAML
+/// allows only printable characters (YAML 1.2 §5.1: tab, LF, CR, U+0020–U+007E, U+0085,
+/// U+00A0–U+D7FF, U+E000–U+FFFD, U+10000–U+10FFFF). yaml-cpp passes other bytes through, and
+/// what it then emits need not load again: bytes FE FF at the start of a to_yaml() section
+/// (a key written so in the file) read back as a UTF-16 byte-order mark.
+std::optional<std::string> text_problem(const std::string& text) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto b0 = static_cast<unsigned char>(text[i]);
+    std::size_t n = 1;
+    char32_t cp = b0;
+    if (b0 >= 0x80) {
+      n = b0 >= 0xF0 ? 4 : b0 >= 0xE0 ? 3 : b0 >= 0xC0 ? 2 : 0;
+      cp = b0 & (0x7Fu >> n);
+      bool ok = n >= 2 && b0 < 0xF5 && i + n <= text.size();
+      for (std::size_t k = 1; ok && k < n; ++k) {
+        const auto b = static_cast<unsigned char>(text[i + k]);
+        ok = (b & 0xC0u) == 0x80u;
+        cp = (cp << 6) | (b & 0x3Fu);
+      }
+      constexpr char32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+      if (!ok || cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "0x%02X", b0);
+        return "line " + std::to_string(line) + ": not UTF-8 text (byte " + hex + ")";
+      }
+    }
+    const bool printable = cp == 0x9 || cp == 0xA || cp == 0xD || (cp >= 0x20 && cp <= 0x7E) || cp == 0x85 ||
+                           (cp >= 0xA0 && cp <= 0xD7FF) || (cp >= 0xE000 && cp <= 0xFFFD) || cp >= 0x10000;
+    if (!printable) {
+      char u[16];
+      std::snprintf(u, sizeof u, "U+%04X", static_cast<unsigned>(cp));
+      return "line " + std::to_string(line) + ": character " + u + " is not allowed in YAML";
+    }
+    if (cp == '\n') ++line;
+    i += n;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
 
 Config Config::load_file(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ConfigError("config error: " + path + ": file does not exist");
-  try {
-    YAML::Node n = YAML::LoadFile(path);
-    if (n.IsNull()) n = YAML::Node(YAML::NodeType::Map);
-    if (!n.IsMap()) throw ConfigError("config error: " + path + ": top level is not a mapping");
-    return Config(n, path, "");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError("config error: " + path + ": malformed YAML at line " +
-                      std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw file_error(path, "file does not exist");
+  if (!std::filesystem::is_regular_file(path, ec)) throw file_error(path, "not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw file_error(path, "cannot be read");
+  return from_string(text.str(), path);
 }
 
 Config Config::from_string(const std::string& text, const std::string& name) {
+  if (auto bad = text_problem(text)) throw file_error(name, *bad);
+  YAML::Node n;
   try {
-    YAML::Node n = YAML::Load(text);
-    if (n.IsNull()) n = YAML::Node(YAML::NodeType::Map);
-    if (!n.IsMap()) throw ConfigError("config error: " + name + ": top level is not a mapping");
-    return Config(n, name, "");
+    n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("config error: " + name + ": malformed YAML at line " +
-                      std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw file_error(name, "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  if (n.IsNull()) n = YAML::Node(YAML::NodeType::Map);
+  if (!n.IsMap()) throw file_error(name, "top level is not a mapping");
+  return Config(n, name, "");
 }
 
 bool Config::has(const std::string& key) const {
@@ -66,24 +142,49 @@ std::vector<double> Config::numbers(const std::string& key, std::size_t n,
 void Config::allow_only(const std::set<std::string>& allowed) const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const auto k = kv.first.as<std::string>();
+    // A list or mapping as a key (`[a, b]: 1`, `? {a: 1}`) is never a setting's name.
+    if (!kv.first.IsScalar()) throw error("?", "unknown key (a list or mapping, not a name)");
+    const std::string& k = kv.first.Scalar();
     if (allowed.count(k) == 0) throw error(k, "unknown key");
   }
 }
 
 ConfigError Config::error(const std::string& key, const std::string& reason) const {
-  return ConfigError("config error: " + file_ + ": key '" + path(key) + "': " + reason);
+  return file_error(file_, "key '" + path(key) + "': " + reason);
 }
 
-std::string Config::to_yaml() const {
+namespace {
+
+/// ASCII only: characters beyond it (and control characters) as escapes in double quotes; emitted
+/// raw, some did not load again to the same value (U+007F, U+FFFE, ...).
+std::string emit(const YAML::Node& node, bool quote_all) {
   YAML::Emitter out;
-  out << node_;
+  out.SetOutputCharset(YAML::EscapeNonAscii);
+  if (quote_all) out.SetStringFormat(YAML::DoubleQuoted);
+  out << node;
   return out.c_str();
 }
 
+}  // namespace
+
+std::string Config::to_yaml() const {
+  // yaml-cpp writes some strings plain that do not read back as written (a key "--- x" reads as
+  // a document marker): check, and quote every string then (numbers and booleans still convert).
+  const std::string plain = emit(node_, false);
+  try {
+    if (emit(YAML::Load(plain), false) == plain) return plain;
+  } catch (const YAML::Exception&) {
+  }
+  return emit(node_, true);
+}
+
 std::string Config::scalar_text(const std::string& key) const {
+  constexpr std::size_t kMaxQuoted = 80;  // a long value is cut in the message
   const auto n = node_[key];
-  if (n.IsScalar()) return n.Scalar();
+  if (n.IsScalar()) {
+    const std::string& v = n.Scalar();
+    return v.size() <= kMaxQuoted ? v : v.substr(0, kMaxQuoted) + "...";
+  }
   if (n.IsSequence()) return "<list>";
   if (n.IsMap()) return "<mapping>";
   return "";

@@ -2,10 +2,15 @@
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <tinyxml2.h>
 
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -46,6 +51,133 @@ std::optional<std::string> ParticipantConfig::validate() const {
 }
 
 namespace {
+namespace xml = eprosima::fastrtps::xmlparser;
+
+constexpr const char* kProfilesEnv = "FASTRTPS_DEFAULT_PROFILES_FILE";
+
+/// Fast DDS's XML parser reports what is wrong with a profiles file (a syntax error, a
+/// transport_id or profile name that another file already defined, which Fast DDS then skips)
+/// only through its log; its return codes often say nothing. This consumer, registered once,
+/// collects the parser's errors while profiles are being loaded.
+class XmlParserErrors : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  static XmlParserErrors& instance() {
+    static XmlParserErrors* self = [] {
+      auto owned = std::make_unique<XmlParserErrors>();
+      XmlParserErrors* raw = owned.get();
+      eprosima::fastdds::dds::Log::RegisterConsumer(std::move(owned));  // Fast DDS owns it
+      return raw;
+    }();
+    return *self;
+  }
+  void begin() {
+    std::lock_guard lock(mutex_);
+    capturing_ = true;
+    errors_.clear();
+  }
+  /// Stops collecting; the first error (one line) or nothing.
+  std::optional<std::string> end() {
+    eprosima::fastdds::dds::Log::Flush();  // the log is asynchronous
+    std::lock_guard lock(mutex_);
+    capturing_ = false;
+    if (errors_.empty()) return std::nullopt;
+    return errors_.front();
+  }
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    const std::string category = entry.context.category != nullptr ? entry.context.category : "";
+    if (entry.kind != eprosima::fastdds::dds::Log::Error || category.rfind("XML", 0) != 0) return;
+    std::string message = entry.message;
+    for (char& c : message) c = (c == '\n' || c == '\r') ? ' ' : c;
+    std::lock_guard lock(mutex_);
+    if (capturing_) errors_.push_back(message);
+  }
+
+ private:
+  std::mutex mutex_;
+  bool capturing_ = false;
+  std::vector<std::string> errors_;
+};
+
+/// What makes `path` not well-formed XML (tinyxml2, the parser Fast DDS uses), or nothing; Fast
+/// DDS itself only says "Error opening" then.
+std::optional<std::string> xml_syntax_error(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) == tinyxml2::XML_SUCCESS) return std::nullopt;
+  return std::string(doc.ErrorName()) + " at line " + std::to_string(doc.ErrorLineNum());
+}
+
+/// Loads one XML profiles file into Fast DDS's (process-wide) profile registry; a file loaded
+/// before under the same name is not parsed again. `shown` names it in the message.
+bool load_profiles_file(const std::string& path, const std::string& shown, std::string* error) {
+  const std::string what = "Fast DDS profiles file " + shown;
+  if (!std::filesystem::is_regular_file(path)) {
+    *error = what + " does not exist";
+    return false;
+  }
+  auto& log = XmlParserErrors::instance();
+  log.begin();
+  const auto ret = xml::XMLProfileManager::loadXMLFile(path);
+  const auto logged = log.end();
+  if (ret == xml::XMLP_ret::XML_OK && !logged) return true;
+  if (auto syntax = xml_syntax_error(path)) {
+    *error = "cannot load " + what + ": not well-formed XML: " + *syntax;
+  } else {
+    *error = "cannot load " + what + ": " + logged.value_or("not a valid Fast DDS profiles document");
+  }
+  return false;
+}
+
+/// The participant QoS of the XML profiles: Fast DDS's default participant profile (the one
+/// marked is_default_profile="true") after loading FASTRTPS_DEFAULT_PROFILES_FILE (and
+/// ./DEFAULT_FASTRTPS_PROFILES.xml, as Fast DDS does) and then `profiles_file`, so a default
+/// profile in `profiles_file` wins. Without any profile this is Fast DDS's built-in default.
+/// Transports, interface whitelists, useBuiltinTransports and discovery settings all come from
+/// here; it must be read after the files are loaded (Fast DDS applies the XML default itself
+/// only to participants created with PARTICIPANT_QOS_DEFAULT).
+bool profile_qos(const std::string& profiles_file, fd::DomainParticipantQos& qos, std::string* error) {
+  static std::mutex mutex;  // the factory's default QoS and the XML registry are process-wide
+  std::lock_guard lock(mutex);
+  auto* factory = fd::DomainParticipantFactory::get_instance();
+  const char* env = std::getenv(kProfilesEnv);
+  const std::string env_file = env != nullptr ? env : "";
+  const std::string env_shown = "'" + env_file + "' (" + kProfilesEnv + ")";
+  // Fast DDS skips an unreadable FASTRTPS_DEFAULT_PROFILES_FILE with a log line and goes on with
+  // its defaults (shared memory, every interface): refuse instead.
+  if (!env_file.empty() && !std::filesystem::is_regular_file(env_file)) {
+    *error = "Fast DDS profiles file " + env_shown + " does not exist";
+    return false;
+  }
+  auto& log = XmlParserErrors::instance();
+  log.begin();
+  factory->load_profiles();  // once per process: the environment's file, ./DEFAULT_FASTRTPS_PROFILES.xml
+  const auto startup_error = log.end();
+  // Fast DDS goes on after a failed FASTRTPS_DEFAULT_PROFILES_FILE: load it again (a file that
+  // failed is parsed again) to know and to say which file it was.
+  if (!env_file.empty() && !load_profiles_file(env_file, env_shown, error)) return false;
+  if (startup_error) {  // then it came from the working directory's default file
+    *error =
+        "cannot load Fast DDS profiles file './DEFAULT_FASTRTPS_PROFILES.xml' (Fast DDS loads it from "
+        "the working directory): " +
+        *startup_error;
+    return false;
+  }
+  if (!profiles_file.empty()) {
+    // Fast DDS knows files by the name they were loaded under: the same file under two names
+    // would be parsed twice and clash with itself.
+    std::error_code ec;
+    const bool is_env_file = !env_file.empty() && std::filesystem::equivalent(profiles_file, env_file, ec);
+    const std::string canonical = std::filesystem::weakly_canonical(profiles_file, ec).string();
+    if (!is_env_file && !load_profiles_file(canonical.empty() ? profiles_file : canonical,
+                                            "'" + profiles_file + "'", error)) {
+      return false;
+    }
+  }
+  // Re-read the default participant profile now that every file is loaded.
+  factory->set_default_participant_qos(fd::PARTICIPANT_QOS_DEFAULT);
+  qos = factory->get_default_participant_qos();
+  return true;
+}
+
 /// Adds discovery servers as a client (the server GUID prefix follows the ROS_DISCOVERY_SERVER
 /// convention: server i has prefix 44.53.<i>.5f.45.50.52.4f.53.49.4d.41).
 bool add_discovery_servers(const std::string& spec, fd::DomainParticipantQos& qos, std::string* error) {
@@ -98,14 +230,10 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
     return nullptr;
   }
   auto* factory = fd::DomainParticipantFactory::get_instance();
-  if (!config.profiles_file.empty()) {
-    if (factory->load_XML_profiles_file(config.profiles_file) != ReturnCode_t::RETCODE_OK) {
-      *error = "cannot load Fast DDS profiles file '" + config.profiles_file + "'";
-      return nullptr;
-    }
-  }
+  // The profiles first (transports, whitelists, discovery); what the configuration sets in code
+  // (name, discovery servers, security properties) goes on top and leaves the transports alone.
   fd::DomainParticipantQos qos;
-  factory->get_default_participant_qos(qos);
+  if (!profile_qos(config.profiles_file, qos, error)) return nullptr;
   qos.name(config.name);
   if (!config.discovery_server.empty() && !add_discovery_servers(config.discovery_server, qos, error)) {
     return nullptr;

@@ -1,11 +1,11 @@
 #include "ftwire/estimation/loaded_backend.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
-#include "ftwire/rod/forward.hpp"
-#include "ftwire/rod/stability.hpp"
-#include "ftwire/sim/wire_from_params.hpp"
+#include "ftwire/estimation/analytic_backend.hpp"
+#include "ftwire/rod/load.hpp"
 
 namespace ftwire::estimation {
 
@@ -16,12 +16,12 @@ LoadedBackend::LoadedBackend(const rod::WireParams& params, const ShapeOptions& 
       gravity_base_(options.gravity_base) {
   if (auto e = options.validate()) throw std::invalid_argument("shape options: " + *e);
   if (auto e = params.validate()) throw std::invalid_argument("wire params: " + *e);
-  if (auto e = sim::wire_from_params(params, rho_a_).validate()) throw std::invalid_argument(*e);
+  if (!(rho_a_ >= 0.0) || !std::isfinite(rho_a_))
+    throw std::invalid_argument("shape options: line_density must be >= 0 and finite (kg/m)");
 }
 
 std::optional<std::string> LoadedBackend::set_params(const rod::WireParams& p) {
   if (auto e = p.validate()) return "wire params: " + *e;
-  if (auto e = sim::wire_from_params(p, rho_a_).validate()) return *e;
   params_ = p;
   return std::nullopt;
 }
@@ -32,13 +32,10 @@ std::optional<std::string> LoadedBackend::set_gravity_base(const Vec3& g) {
   return std::nullopt;
 }
 
-sim::RodOptions LoadedBackend::rod_options(const Vec6& a) const {
-  sim::RodOptions o;
-  o.steps = options_.steps > 0 ? options_.steps : std::max(o.steps, rod::default_steps_rk4(params_, a));
-  o.points = options_.points;
-  o.stability = options_.stability;
-  o.jacobian = options_.stability;  // the stability test needs J; a plain shape does not
-  o.frames = options_.frames;
+rod::ForwardOptions LoadedBackend::forward_options() const {
+  rod::ForwardOptions o = AnalyticBackend::to_forward_options(options_);
+  o.integrator = rod::Integrator::kLieRk6;  // the loaded step is sixth order
+  o.load = rod::weight(rho_a_, gravity_base_);
   return o;
 }
 
@@ -48,8 +45,7 @@ ShapeEstimate LoadedBackend::estimate(const Vec6& a) {
     out.error = "wire state is not finite";
     return out;
   }
-  sim::RodResult r =
-      sim::integrate_rod(sim::wire_from_params(params_, rho_a_), gravity_base_, a, rod_options(a));
+  rod::ForwardResult r = rod::forward(params_, a, forward_options());
   if (!r.ok) {
     out.error = r.error;
     return out;
@@ -62,9 +58,8 @@ ShapeEstimate LoadedBackend::estimate(const Vec6& a) {
   out.points = std::move(r.points);
   out.frames = std::move(r.frames);
   out.tip = r.tip;
-  out.stable = options_.stability && r.stability.stable;
-  const bool weightless = rho_a_ == 0.0 || gravity_base_.squaredNorm() == 0.0;
-  out.singular = weightless && rod::is_singular(params_, a);
+  out.stable = options_.stability && r.stable;
+  out.singular = r.singular;
   return out;
 }
 

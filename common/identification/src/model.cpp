@@ -2,8 +2,7 @@
 
 #include <cmath>
 
-#include "ftwire/sim/loaded_rod.hpp"
-#include "ftwire/sim/wire_from_params.hpp"
+#include "ftwire/rod/load.hpp"
 
 namespace ftwire::identification {
 
@@ -18,29 +17,18 @@ std::optional<std::string> GravityModel::validate() const {
 
 bool evaluate_model(const rod::WireParams& p, const CostOptions& opt, const Vec6& a, bool jacobian,
                     const std::optional<Vec3>& gravity_base, ModelPoint& out) {
-  if (!opt.gravity.enabled) {
-    const rod::ForwardResult f = rod::forward(p, a, model_options(opt, jacobian));
-    if (!f.ok || !f.tip.matrix().allFinite()) return false;
-    out.tip = f.tip;
-    if (jacobian) {
-      if (!f.jacobian.allFinite()) return false;
-      out.jacobian = f.jacobian;
-    }
-    return true;
+  rod::ForwardOptions fo = model_options(opt, jacobian);
+  if (opt.gravity.enabled) {
+    fo.integrator = rod::Integrator::kLieRk6;
+    fo.steps = opt.gravity.steps;
+    fo.load = rod::weight(opt.gravity.line_density_kg_m, gravity_base.value_or(opt.gravity.gravity_base));
   }
-  const sim::Wire w = sim::wire_from_params(p, opt.gravity.line_density_kg_m);
-  sim::RodOptions ro;
-  ro.steps = opt.gravity.steps;
-  ro.points = 0;
-  ro.jacobian = jacobian;
-  ro.stability = false;  // a measured configuration is stable by construction
-  ro.frames = false;
-  const sim::RodResult r = sim::integrate_rod(w, gravity_base.value_or(opt.gravity.gravity_base), a, ro);
-  if (!r.ok || !r.tip.matrix().allFinite()) return false;
-  out.tip = r.tip;
+  const rod::ForwardResult f = rod::forward(p, a, fo);
+  if (!f.ok || !f.tip.matrix().allFinite()) return false;
+  out.tip = f.tip;
   if (jacobian) {
-    if (!r.jacobian.allFinite()) return false;
-    out.jacobian = r.jacobian;
+    if (!f.jacobian.allFinite()) return false;
+    out.jacobian = f.jacobian;
   }
   return true;
 }

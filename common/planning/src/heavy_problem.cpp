@@ -1,9 +1,9 @@
 #include "ftwire/planning/heavy_problem.hpp"
 
 #include "ftwire/planning/model.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/equilibrium.hpp"
-#include "ftwire/sim/wire_from_params.hpp"
+#include "ftwire/rod/shooting.hpp"
 
 namespace ftwire::planning {
 
@@ -36,13 +36,10 @@ HeavyProblem heavy_problem(const Problem& problem, double line_density_kg_m, con
     h.error = "line density must be >= 0 (kg/m) and gravity finite (m/s²)";
     return h;
   }
-  const sim::Wire w = sim::wire_from_params(problem.wire, line_density_kg_m);
-  if (auto e = w.validate()) {
-    h.error = *e;
-    return h;
-  }
-  const auto s = sim::add_gravity(w, gravity_base, fs.tip, problem.start);
-  const auto g = sim::add_gravity(w, gravity_base, fg.tip, problem.goal);
+  rod::ShootOptions so;
+  so.forward.load = rod::weight(line_density_kg_m, gravity_base);
+  const rod::ShootResult s = rod::continue_load(problem.wire, fs.tip, problem.start, so);
+  const rod::ShootResult g = rod::continue_load(problem.wire, fg.tip, problem.goal, so);
   if (!s.converged || !s.stable || !g.converged || !g.stable) {
     const bool bad_start = !s.converged || !s.stable;
     const auto& e = bad_start ? s : g;

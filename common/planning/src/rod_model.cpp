@@ -1,8 +1,10 @@
 // WireModel backed by the analytic Kirchhoff model (ftwire::rod). Built only with ftwire::rod.
+#include <cmath>
 #include <stdexcept>
 
 #include "ftwire/planning/model.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/rod/shape_fit.hpp"
 
@@ -11,17 +13,20 @@ namespace {
 
 class RodModel final : public WireModel {
  public:
-  RodModel(const rod::WireParams& p, int points) : p_(p) {
+  RodModel(const rod::WireParams& p, int points, const Vec3& load) : p_(p) {
     if (auto err = p.validate()) throw std::invalid_argument("rod model: " + *err);
+    if (points < 2) throw std::invalid_argument("rod model: points must be >= 2");
+    if (!load.allFinite()) throw std::invalid_argument("rod model: the load must be finite (N/m)");
     opt_.points = points;
     opt_.jacobian = true;
     opt_.stability = true;
     opt_.self_intersection = true;
+    opt_.load = load;
   }
 
   [[nodiscard]] ModelSample evaluate(const Vec6& a) const override {
     ModelSample s;
-    if (rod::is_singular(p_, a)) {  // cheap, and forward() need not run on the singular set
+    if (opt_.load == Vec3::Zero() && rod::is_singular(p_, a)) {  // cheap: forward() need not run there
       s.ok = true;
       s.singular = true;
       return s;
@@ -67,7 +72,15 @@ class RodModel final : public WireModel {
 }  // namespace
 
 std::shared_ptr<WireModel> make_rod_model(const rod::WireParams& params, int points) {
-  return std::make_shared<RodModel>(params, points);
+  return std::make_shared<RodModel>(params, points, Vec3::Zero());
+}
+
+std::shared_ptr<WireModel> make_loaded_rod_model(const rod::WireParams& params, double line_density_kg_m,
+                                                 const Vec3& gravity_base, int points) {
+  if (!(std::isfinite(line_density_kg_m) && line_density_kg_m >= 0.0))
+    throw std::invalid_argument("loaded model: line density must be >= 0 (kg/m)");
+  if (!gravity_base.allFinite()) throw std::invalid_argument("loaded model: gravity must be finite (m/s²)");
+  return std::make_shared<RodModel>(params, points, rod::weight(line_density_kg_m, gravity_base));
 }
 
 }  // namespace ftwire::planning

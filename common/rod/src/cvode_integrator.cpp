@@ -30,16 +30,23 @@ struct CvodeIntegrator::Impl {
     Eigen::Map<Mat3> dR(d);
     dR = R * skew(u);
     Eigen::Map<Vec3>(d + 9) = R.col(0);
-    Eigen::Map<Vec6>(d + 12) = mu_dot(self->rc, mu);
+    Vec6 dmu = mu_dot(self->rc, mu);
+    const Vec3 wb = R.transpose() * self->rc.w;
+    const int e = self->variational ? 90 : 18;  // energy slot
+    d[e] = energy_density(self->rc, mu) - self->rc.w.dot(Eigen::Map<const Vec3>(y + 9));
     if (self->variational) {
       const Eigen::Map<const Mat6> M(y + 18);
       const Eigen::Map<const Mat6> J(y + 54);
       Mat6 dM;
       Mat6 dJ;
       variational_dot(self->rc, mu, M, J, dM, dJ);
+      if (self->rc.loaded()) add_load(wb, J, dmu, dM);
       Eigen::Map<Mat6>(d + 18) = dM;
       Eigen::Map<Mat6>(d + 54) = dJ;
+    } else if (self->rc.loaded()) {
+      dmu.tail<3>() -= wb;
     }
+    Eigen::Map<Vec6>(d + 12) = dmu;
     return 0;
   }
 
@@ -53,6 +60,7 @@ struct CvodeIntegrator::Impl {
       Eigen::Map<Mat6>(y0 + 18) = s.M;
       Eigen::Map<Mat6>(y0 + 54) = s.J;
     }
+    y0[n - 1] = s.energy;
   }
   void unpack(double t, RodState& s) const {
     const double* y0 = N_VGetArrayPointer(y);
@@ -64,16 +72,17 @@ struct CvodeIntegrator::Impl {
       s.M = Eigen::Map<const Mat6>(y0 + 18);
       s.J = Eigen::Map<const Mat6>(y0 + 54);
     }
+    s.energy = y0[n - 1];
   }
 };
 
 CvodeIntegrator::CvodeIntegrator(const WireParams& p, const RodState& s0, bool variational, double rtol,
-                                 double atol)
+                                 double atol, const Vec3& load)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.rc = RodCoefficients::from(p);
+  m.rc = RodCoefficients::from(p, load);
   m.variational = variational;
-  m.n = variational ? 90 : 18;
+  m.n = variational ? 91 : 19;  // + energy
   if (SUNContext_Create(nullptr, &m.ctx) != 0) {
     m.error = "SUNContext_Create failed";
     return;
@@ -96,6 +105,7 @@ CvodeIntegrator::CvodeIntegrator(const WireParams& p, const RodState& s0, bool v
   for (int i = 0; i < 9; ++i) tol[i] = atol;
   for (int i = 9; i < 12; ++i) tol[i] = atol * L;
   for (int i = 0; i < 6; ++i) tol[12 + i] = atol * sa[i];
+  tol[m.n - 1] = atol * c2 / L;  // energy, J
   if (variational) {
     for (int j = 0; j < 6; ++j) {
       for (int i = 0; i < 6; ++i) {

@@ -29,7 +29,9 @@ struct LieStepper {
   bool sixth = true;
   static State initial(const Vec6& a) { return LieState::initial(a); }
   void step(State& s, double h, bool var) const {
-    if (sixth) {
+    if (rc.loaded()) {
+      lie_rk6_step_loaded(rc, h, s, var);
+    } else if (sixth) {
       lie_rk6_step_fast(rc, h, s, var);
     } else {
       lie_rk4_step_fast(rc, h, s, var);
@@ -57,10 +59,13 @@ struct CvodeStepper {
   const WireParams* p = nullptr;
   double rtol = 1e-8;
   double atol = 1e-10;
+  Vec3 load = Vec3::Zero();
   bool variational = true;
   std::unique_ptr<CvodeIntegrator> run;
   std::string error;
-  void start(const RodState& s0) { run = std::make_unique<CvodeIntegrator>(*p, s0, variational, rtol, atol); }
+  void start(const RodState& s0) {
+    run = std::make_unique<CvodeIntegrator>(*p, s0, variational, rtol, atol, load);
+  }
   bool advance(RodState& s, double h) {
     if (!run->advance_to(s.t + h, s)) {
       error = run->error();
@@ -69,16 +74,18 @@ struct CvodeStepper {
     return true;
   }
   RodState partial(const RodState& s0, double d) {
-    CvodeIntegrator tmp(*p, s0, true, rtol, atol);
+    CvodeIntegrator tmp(*p, s0, true, rtol, atol, load);
     RodState s = s0;
     if (!tmp.advance_to(s0.t + d, s)) s.J.setConstant(std::nan(""));
     return s;
   }
 };
 
-/// J(t) of either stepper's state.
+/// J(t) and M(t) of either stepper's state.
 const Mat6& jac(const RodState& s) { return s.J; }
 Mat6 jac(const LieState& s) { return s.J(); }
+const Mat6& dmu(const RodState& s) { return s.M; }
+Mat6 dmu(const LieState& s) { return s.M(); }
 
 /// Determinant of a 6×6 matrix by Gaussian elimination with partial pivoting, fixed-size loops
 /// (column operations on contiguous columns; ~5× fewer instructions than the generic LU).
@@ -162,36 +169,58 @@ double singular_ratio(const WireParams& p, const Mat6& J) {
 /// Hadamard-ratio dips below this fraction of its running maximum trigger the SVD cross-check.
 constexpr double kDipFraction = 1e-3;
 
-/// Golden-section minimisation of σ_min/σ_max of Ĵ over [s0.t, s0.t + w]. A double root
-/// (det Ĵ touching zero, or two roots closer than a grid step) drives it to ~0; a shallow dip
-/// keeps it comparable to the bracket's values.
-template <class Stepper>
-bool double_root_between(const WireParams& p, Stepper& st, const typename Stepper::State& s0, double w) {
+/// Golden-section minimum of f over [0, w] and f at both ends.
+struct GoldenMinimum {
+  double min = 0.0;
+  double end_min = 0.0;
+  double end_max = 0.0;
+};
+template <class F>
+GoldenMinimum golden_minimum(const F& f, double w) {
   const double g = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = 0.0;
   double b = w;
-  const double edge =
-      std::max(singular_ratio(p, jac(st.partial(s0, a))), singular_ratio(p, jac(st.partial(s0, b))));
+  const double fa = f(a);
+  const double fb = f(b);
   double x1 = b - g * (b - a);
   double x2 = a + g * (b - a);
-  double f1 = singular_ratio(p, jac(st.partial(s0, x1)));
-  double f2 = singular_ratio(p, jac(st.partial(s0, x2)));
+  double f1 = f(x1);
+  double f2 = f(x2);
   for (int it = 0; it < 40; ++it) {
     if (f1 < f2) {
       b = x2;
       x2 = x1;
       f2 = f1;
       x1 = b - g * (b - a);
-      f1 = singular_ratio(p, jac(st.partial(s0, x1)));
+      f1 = f(x1);
     } else {
       a = x1;
       x1 = x2;
       f1 = f2;
       x2 = a + g * (b - a);
-      f2 = singular_ratio(p, jac(st.partial(s0, x2)));
+      f2 = f(x2);
     }
   }
-  return std::min(f1, f2) < kDoubleRootTolerance * edge;
+  return {std::min(f1, f2), std::min(fa, fb), std::max(fa, fb)};
+}
+
+/// Double-root test over [s0.t, s0.t + w] (a sign test cannot see one). A double root (det Ĵ
+/// touching zero, or two roots closer than a grid step) drives σ_min/σ_max of Ĵ to ~0 while a
+/// shallow dip keeps it comparable to the bracket's values. Where Ĵ is nearly singular all along
+/// (close to the singular set, where σ_min stays small everywhere) the golden-section minimum of
+/// |det Ĵ| itself is compared with its values at both ends instead (`det_mode`): ~0 at a double
+/// root, the ends' order at a shallow dip.
+template <class Stepper>
+bool double_root_between(const WireParams& p, const Mat6& S, Stepper& st, const typename Stepper::State& s0,
+                         double w, bool det_mode) {
+  if (det_mode) {
+    const GoldenMinimum m =
+        golden_minimum([&](double x) { return std::abs(det_hat(S, jac(st.partial(s0, x)))); }, w);
+    return m.min < kDoubleRootTolerance * m.end_min;
+  }
+  const GoldenMinimum m =
+      golden_minimum([&](double x) { return singular_ratio(p, jac(st.partial(s0, x))); }, w);
+  return m.min < kDoubleRootTolerance * m.end_max;
 }
 
 /// Centreline jet at a step node: p, p' = R e1, p'' = R (u × e1) (u the curvature there).
@@ -232,10 +261,11 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   // Self-intersection polyline: the step nodes, each step split into node_sub chords (quintic
   // Hermite points) so that the chord sagitta h²κ/8 stays below kSagittaFraction of the wire
   // diameter, κ ≤ λ/L the curvature scale of the load (stability.hpp).
-  const double kappa = (load_scale(p, a) + (p.u_rest * p.L).norm()) / p.L;
+  const double lambda = load_scale(p, a, opt.load);
+  const double kappa = (lambda + (p.u_rest * p.L).norm()) / p.L;
   const double h_node = std::sqrt(8.0 * kSagittaFraction * 2.0 * p.radius / kappa);
   const int node_sub = want_nodes ? std::clamp(static_cast<int>(std::ceil(h / h_node)), 1, 64) : 1;
-  const RodCoefficients rc = RodCoefficients::from(p);
+  const RodCoefficients rc = RodCoefficients::from(p, opt.load);
   const Mat6 S = dimensionless_scale(p);
   using State = typename Stepper::State;
   State s = Stepper::initial(a);
@@ -261,9 +291,11 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
   const double dt_out = p.L / intervals;
   const bool want_jets = sub == 0 || node_sub > 1;
   Jet jet_prev = want_jets ? jet(rc, s.R, s.p, s.mu) : Jet{};
-  const double t_skip = stability_skip(load_scale(p, a)) * p.L;
+  const double t_skip = stability_skip(lambda) * p.L;
   bool have_ref = false;
   double d_prev = 0.0;
+  double d_prev2 = 0.0;
+  double det_max = 0.0;
   double ratio_prev = -1.0;
   double ratio_prev2 = -1.0;
   double ratio_max = 0.0;
@@ -320,20 +352,32 @@ void integrate(const WireParams& p, const Vec6& a, const ForwardOptions& opt, St
       if (!(d > 0.0)) r.conjugate_points.push_back(s.t);
     } else if ((d > 0.0) != (d_prev > 0.0) || d == 0.0) {
       r.conjugate_points.push_back(refine_root(p, S, st, s_prev, h, d_prev, d));
-    } else if (ratio_prev >= 0.0 && ratio_prev2 >= 0.0 && ratio_prev < ratio_prev2 && ratio_prev <= ratio &&
-               ratio_prev < kDipFraction * ratio_max) {
-      // Deep interior local minimum of the Hadamard ratio at s_prev: singular-value
-      // cross-check for a double root, which the sign test cannot see.
-      if (double_root_between(p, st, s_before_prev, 2.0 * h)) r.conjugate_points.push_back(s_prev.t);
+    } else {
+      // A deep local minimum of the Hadamard ratio, or of |det Ĵ| itself (where columns of Ĵ
+      // vanish with det, e.g. a symmetric column buckling in two planes at once, the ratio
+      // does not dip), at s_prev: cross-check for a double root, which the sign test cannot see.
+      const bool ratio_dip = ratio_prev >= 0.0 && ratio_prev2 >= 0.0 && ratio_prev < ratio_prev2 &&
+                             ratio_prev <= ratio && ratio_prev < kDipFraction * ratio_max;
+      const bool det_dip = ratio_prev2 >= 0.0 && std::abs(d_prev) < std::abs(d_prev2) &&
+                           std::abs(d_prev) <= std::abs(d) && std::abs(d_prev) < kDipFraction * det_max;
+      if ((ratio_dip && double_root_between(p, S, st, s_before_prev, 2.0 * h, false)) ||
+          (det_dip && double_root_between(p, S, st, s_before_prev, 2.0 * h, true)))
+        r.conjugate_points.push_back(s_prev.t);
     }
     ratio_max = std::max(ratio_max, ratio);
+    det_max = std::max(det_max, std::abs(d));
+    d_prev2 = d_prev;
     d_prev = d;
     ratio_prev2 = ratio_prev;
     ratio_prev = ratio;
   }
   r.tip = s.pose();
   r.tip_wrench = s.mu;
-  if (variational) r.jacobian = jac(s);
+  if (variational) {
+    r.jacobian = jac(s);
+    r.dmu_da = dmu(s);
+  }
+  r.energy = s.energy;
   if (stab) {
     const Eigen::JacobiSVD<Mat6> svd(dimensionless_jacobian(p, jac(s)));
     r.min_singular = svd.singularValues()(5);
@@ -351,6 +395,12 @@ bool is_singular(const WireParams& p, const Vec6& a) {
   const Vec6 ah = normalise(p, a);
   const double off = std::sqrt(ah(1) * ah(1) + ah(2) * ah(2) + ah(4) * ah(4) + ah(5) * ah(5));
   return off <= kSingularTolerance;
+}
+
+bool is_singular(const WireParams& p, const Vec6& a, const Vec3& load) {
+  // A lateral load bends every straight configuration: only an axial load keeps the symmetry.
+  const double lateral = std::hypot(load.y(), load.z()) * p.L * p.L * p.L / p.c(1);
+  return is_singular(p, a) && lateral <= kSingularTolerance;
 }
 
 ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& opt_in) {
@@ -371,17 +421,26 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
     r.error = "steps must be >= 0";
     return r;
   }
+  if (!opt_in.load.allFinite()) {
+    r.error = "load must be finite";
+    return r;
+  }
+  const bool loaded = opt_in.load != Vec3::Zero();
+  if (loaded && opt_in.integrator == Integrator::kLieRk4) {
+    r.error = "a distributed load needs the kLieRk6 or kCvode integrator";
+    return r;
+  }
   ForwardOptions opt = opt_in;
   if (opt.stability || opt.point_jacobians) opt.jacobian = true;
-  r.singular = is_singular(p, a);
+  r.singular = loaded ? is_singular(p, a, opt.load) : is_singular(p, a);
   const int intervals = opt.points - 1;
   // Default grids: the sixth-order rule for kLieRk6; the (denser) fourth-order rule for
   // kLieRk4 and as the output / sign-test grid of the CVODE reference.
   const bool shape_only = !opt.jacobian && !opt.frames;
   const int wanted = opt.steps > 0 ? opt.steps
                      : opt.integrator == Integrator::kLieRk6
-                         ? (shape_only ? default_steps_shape(p, a) : default_steps(p, a))
-                         : default_steps_rk4(p, a);
+                         ? (shape_only ? default_steps_shape(p, a, opt.load) : default_steps(p, a, opt.load))
+                         : default_steps_rk4(p, a, opt.load);
   // Step grid. Frames, point Jacobians and the CVODE reference need state at the output points:
   // aligned grid (every sub-th step ends at one, at least `wanted` steps). Plain points with the
   // fixed-step integrator: exactly `wanted` steps, points interpolated (quintic Hermite).
@@ -395,12 +454,13 @@ ForwardResult forward(const WireParams& p, const Vec6& a, const ForwardOptions& 
     st.p = &p;
     st.rtol = opt.rtol;
     st.atol = opt.atol;
+    st.load = opt.load;
     st.variational = opt.jacobian;
     st.start(RodState::initial(a));
     integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
     if (!r.ok) r.error = st.error.empty() ? "CVODE failed" : st.error;
   } else {
-    LieStepper st{RodCoefficients::from(p), opt.jacobian, opt.integrator == Integrator::kLieRk6};
+    LieStepper st{RodCoefficients::from(p, opt.load), opt.jacobian, opt.integrator == Integrator::kLieRk6};
     integrate(p, a, opt, st, intervals, total, sub, opt.jacobian, r);
   }
   return r;

@@ -1,7 +1,10 @@
 #include "ftwire/rod/shooting.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/metric.hpp"
@@ -45,11 +48,13 @@ ShootResult shoot(const WireParams& p, const Pose& b, const Vec6& seed, const Sh
   // One discretisation for the whole solve (the default step count depends on the load, and a
   // jump in it between iterations would make the residual non-smooth).
   if (fo.steps == 0)
-    fo.steps = fo.integrator == Integrator::kLieRk6 ? default_steps(p, seed) : default_steps_rk4(p, seed);
+    fo.steps = fo.integrator == Integrator::kLieRk6 ? default_steps(p, seed, fo.load)
+                                                    : default_steps_rk4(p, seed, fo.load);
   // Newton in the dimensionless wrench â (normalise()), on the scaled residual, so that the
   // step norm and the line search mean the same thing for every wire.
   Vec6 ah = normalise(p, seed);
   ForwardResult fr = forward(p, denormalise(p, ah), fo);
+  int evaluations = 1;
   if (!fr.ok) {
     res.error = fr.error;
     return res;
@@ -59,8 +64,9 @@ ShootResult shoot(const WireParams& p, const Pose& b, const Vec6& seed, const Sh
   // S maps δâ to δa; rows of J scaled by (1, 1/L).
   Mat6 S = Mat6::Zero();
   S.diagonal() = denormalise(p, Vec6::Ones());
+  double lambda = 0.0;  // Levenberg–Marquardt damping, 0 = plain Newton
   int it = 0;
-  for (; it < opt.max_iterations && cost > opt.tolerance; ++it) {
+  for (; it < opt.max_iterations && cost > opt.tolerance && evaluations < opt.max_evaluations; ++it) {
     Mat6 Jh = fr.jacobian * S;
     Jh.bottomRows<3>() /= p.L;
     // d log(b⁻¹ q exp(δ)) ≈ (I + ½ ad(e)) δ to first order in e: sharper steps far from b.
@@ -70,46 +76,121 @@ ShootResult shoot(const WireParams& p, const Pose& b, const Vec6& seed, const Sh
     Dl.bottomRows<3>() /= p.L;
     Dl.rightCols<3>() *= p.L;
     const Mat6 A = Dl * Jh;
-    const Eigen::PartialPivLU<Mat6> lu(A);
-    Vec6 step = lu.solve(-e);
-    if (!step.allFinite()) {
-      res.error = "singular Jacobian during Newton iteration";
-      break;
-    }
     // Damping: cap the dimensionless step (a bend of ~1 rad per unit), then backtrack on ‖e‖.
     const double cap = 2.0 * std::max(1.0, ah.norm());
-    if (step.norm() > cap) step *= cap / step.norm();
-    double alpha = 1.0;
     bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls) {
-      const Vec6 trial = ah + alpha * step;
-      ForwardResult ft = forward(p, denormalise(p, trial), fo);
-      if (ft.ok) {
-        const Vec6 et = scaled_residual(p, b, ft.tip);
-        const double ct = et.norm();
-        if (ct < (1.0 - 1e-4 * alpha) * cost) {
-          ah = trial;
-          fr = std::move(ft);
-          e = et;
-          cost = ct;
-          accepted = true;
-          break;
+    for (int attempt = 0; attempt < 6 && !accepted && evaluations < opt.max_evaluations; ++attempt) {
+      Vec6 step;
+      if (lambda == 0.0) {
+        const Eigen::PartialPivLU<Mat6> lu(A);
+        step = lu.solve(-e);
+        if (!step.allFinite() || !(std::abs(lu.determinant()) > 1e-14)) {
+          lambda = 1e-6;
+          continue;
         }
+      } else {
+        const Mat6 N = A.transpose() * A + lambda * Mat6::Identity();
+        step = -N.ldlt().solve(A.transpose() * e);
+        if (!step.allFinite()) break;
       }
-      alpha *= 0.5;
+      if (step.norm() > cap) step *= cap / step.norm();
+      double alpha = 1.0;
+      for (int ls = 0; ls < 30 && evaluations < opt.max_evaluations; ++ls) {
+        const Vec6 trial = ah + alpha * step;
+        ForwardResult ft = forward(p, denormalise(p, trial), fo);
+        ++evaluations;
+        if (ft.ok) {
+          const Vec6 et = scaled_residual(p, b, ft.tip);
+          const double ct = et.norm();
+          if (ct < (1.0 - 1e-4 * alpha) * cost) {
+            ah = trial;
+            fr = std::move(ft);
+            e = et;
+            cost = ct;
+            accepted = true;
+            break;
+          }
+        }
+        alpha *= 0.5;
+        if (alpha < 1.0 / 1024.0) break;
+      }
+      if (!accepted) lambda = lambda == 0.0 ? 1e-6 : lambda * 10.0;
     }
     if (!accepted) break;
+    lambda = lambda * 0.1 < 1e-9 ? 0.0 : lambda * 0.1;
   }
   res.iterations = it;
+  res.evaluations = evaluations;
   res.a = denormalise(p, ah);
   res.residual = cost;
   res.converged = cost <= opt.tolerance;
-  if (!res.converged && res.error.empty()) res.error = "no convergence: residual " + std::to_string(cost);
+  if (!res.converged) {
+    std::ostringstream os;
+    os << "no convergence: residual " << cost << " after " << it << " iterations and " << evaluations
+       << " integrations";
+    res.error = os.str();
+  }
   ForwardOptions so = opt.forward;
   so.points = 2;
-  so.stability = true;
+  so.stability = opt.stability;
+  so.jacobian = true;
+  so.self_intersection = false;
   const ForwardResult fs = forward(p, res.a, so);
-  res.stable = fs.ok && fs.stable;
+  res.stable = opt.stability && fs.ok && fs.stable;
+  res.energy = fs.ok ? fs.energy : fr.energy;
+  return res;
+}
+
+ShootResult continue_load(const WireParams& p, const Pose& b, const Vec6& a0, const ShootOptions& opt) {
+  ShootResult res;
+  if (auto e = p.validate()) {
+    res.error = *e;
+    return res;
+  }
+  const Vec3 load = opt.forward.load;
+  if (!load.allFinite() || !a0.allFinite()) {
+    res.error = "load and a0 must be finite";
+    return res;
+  }
+  const double gamma = load.norm() * p.L * p.L * p.L / p.c(1);
+  const int n = std::max(1, static_cast<int>(std::ceil(gamma / 0.25)));
+  const double ds_min = 1.0 / (n * 64.0);
+  double s = 0.0;
+  double ds = 1.0 / n;
+  Vec6 a = a0;
+  ShootOptions so = opt;
+  so.stability = true;
+  int total = 0;
+  while (s < 1.0 - 1e-12) {
+    const double s1 = std::min(1.0, s + ds);
+    so.forward.load = s1 * load;
+    so.forward.steps = 0;
+    const ShootResult r = shoot(p, b, a, so);
+    total += r.evaluations;
+    if (r.converged && r.stable && (normalise(p, r.a) - normalise(p, a)).norm() <= 1.0) {
+      s = s1;
+      a = r.a;
+      res = r;
+      ds = std::min(1.0 / n, 2.0 * ds);
+      continue;
+    }
+    if (ds > ds_min * 1.5) {
+      ds *= 0.5;
+      continue;
+    }
+    std::ostringstream os;
+    os << "the branch ends at " << s * 100.0 << " % of the load ("
+       << (!r.converged ? r.error
+           : !r.stable  ? std::string("stability lost")
+                        : std::string("jump"))
+       << ")";
+    res = ShootResult{};
+    res.a = a;
+    res.error = os.str();
+    res.evaluations = total;
+    return res;
+  }
+  res.evaluations = total;
   return res;
 }
 

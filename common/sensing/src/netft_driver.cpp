@@ -127,9 +127,19 @@ void NetFtDriver::handle_datagram(const std::uint8_t* data, std::size_t size,
       stats_.lost += v.lost;
       pending_flags_ |= kFlagGap;
     }
+    // Extend to 64 bits: an accepted sequence that is not larger (32-bit wrap, resync after a
+    // device restart, first sample after a restart of the driver) starts a new epoch, so the
+    // published sequence keeps increasing (ft_driver.hpp contract).
+    std::uint64_t seq = (epoch_ << 32) | r.rdt_sequence;
+    if (published_any_ && seq <= last_published_) {
+      ++epoch_;
+      seq = (epoch_ << 32) | r.rdt_sequence;
+    }
+    last_published_ = seq;
+    published_any_ = true;
     WrenchSample s;
     s.stamp_ns = clock_();
-    s.sequence = r.rdt_sequence;
+    s.sequence = seq;
     s.wrench = rdt::to_wrench(r, config_.counts_per_force, config_.counts_per_torque);
     s.device_status = r.status;
     s.flags = pending_flags_;

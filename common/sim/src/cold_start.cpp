@@ -34,14 +34,14 @@ Equilibrium multi_start(const Wire& wire, const Vec3& gravity_base, const Pose& 
     for (int i = 0; i < 6; ++i) t(i) = 3.0 * rng.normal();
     trials.push_back(t);
   }
-  RodOptions ro;
-  ro.steps = opt.steps;
+  rod::ForwardOptions ro = wire.model_options(gravity_base, opt.steps);
   ro.jacobian = false;
   ro.stability = false;
+  const rod::WireParams params = wire.params();
   std::vector<std::pair<double, Vec6>> ranked;
   for (const auto& t : trials) {
     const Vec6 a = denormalise(wire, t);
-    const RodResult r = integrate_rod(wire, gravity_base, a, ro);
+    const rod::ForwardResult r = rod::forward(params, a, ro);
     if (r.ok) ranked.emplace_back(pose_residual(wire, b, r.tip), a);
   }
   std::stable_sort(ranked.begin(), ranked.end(),
@@ -52,8 +52,8 @@ Equilibrium multi_start(const Wire& wire, const Vec3& gravity_base, const Pose& 
   const std::size_t tries = std::min<std::size_t>(4, ranked.size());
   for (std::size_t i = 0; i < tries; ++i) {
     const Vec6 a0 = ranked[i].second;
-    const RodResult r0 = integrate_rod(wire, gravity_base, a0, RodOptions{.steps = opt.steps});
-    if (!r0.ok || !r0.stability.stable) continue;
+    const rod::ForwardResult r0 = rod::forward(params, a0, wire.model_options(gravity_base, opt.steps));
+    if (!r0.ok || !r0.stable) continue;
     const ContinuationResult c = continue_motion(wire, gravity_base, a0, r0.tip, b, co, seed + i);
     if (!c.ok) continue;
     // Polish at b itself.

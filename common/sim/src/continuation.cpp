@@ -2,11 +2,13 @@
 #include "ftwire/sim/continuation.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "ftwire/geometry/se3.hpp"
+#include "ftwire/rod/stability.hpp"
 #include "ftwire/sim/rng.hpp"
 
 namespace ftwire::sim {
@@ -27,13 +29,17 @@ std::vector<Vec6> images(const Vec6& a) {
   return out;
 }
 
-/// Ĵ of equilibrium.cpp (normalised Jacobian of the tip residual).
-Mat6 scaled(const Wire& w, const Mat6& J) {
-  Mat6 S = J;
-  S.bottomRows<3>() /= w.L;
-  S.leftCols<3>() *= w.c(1) / w.L;
-  S.rightCols<3>() *= w.c(1) / (w.L * w.L);
-  return S;
+/// σ_min of Ĵ(L) below this (dimensionless) marks a fold of the branch (see continue_homotopy).
+constexpr double kFoldSingular = 1e-3;
+
+/// Smallest singular value of a dimensionless 6×6 matrix.
+double singular_ratio_min(const Mat6& A) { return Eigen::JacobiSVD<Mat6>(A).singularValues()(5); }
+
+/// The model's energy, tip and J(L) at a (no stability test).
+rod::ForwardResult evaluate(const Wire& wire, const Vec3& gravity_base, const Vec6& a, int steps) {
+  rod::ForwardOptions o = wire.model_options(gravity_base, steps);
+  o.stability = false;
+  return rod::forward(wire.params(), a, o);
 }
 
 }  // namespace
@@ -67,8 +73,7 @@ SnapSearch find_stable_equilibrium(const Wire& wire, const Vec3& gravity_base, c
   }
   // Energy of the state that is being left (at the new b, if it still converges there; else at
   // its own b, which differs by one small substep).
-  const RodResult last =
-      integrate_rod(wire, gravity_base, a_last, RodOptions{.steps = so.steps, .stability = false});
+  const rod::ForwardResult last = evaluate(wire, gravity_base, a_last, so.steps);
   const double e_last = last.ok ? last.energy : std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   double best_any = std::numeric_limits<double>::infinity();
@@ -102,16 +107,14 @@ ContinuationResult continue_homotopy(const Wire& wire, const Homotopy& path, con
   res.a = a0;
   res.b = path.b(0.0);
   res.s = 0.0;
-  RodOptions ro;
-  ro.steps = opt.solve.steps;
-  ro.stability = false;
   {
-    const RodResult r0 = integrate_rod(wire, path.gravity(0.0), a0, RodOptions{.steps = opt.solve.steps});
+    const rod::ForwardResult r0 =
+        rod::forward(wire.params(), a0, wire.model_options(path.gravity(0.0), opt.solve.steps));
     if (!r0.ok) {
       res.error = r0.error;
       return res;
     }
-    res.stable = r0.stability.stable;
+    res.stable = r0.stable;
     res.energy = r0.energy;
   }
   SolveOptions corrector = opt.solve;
@@ -129,15 +132,16 @@ ContinuationResult continue_homotopy(const Wire& wire, const Homotopy& path, con
     const Pose b1 = path.b(s1);
     const Vec3 g1 = path.gravity(s1);
     // Predictor: one linearised step on the previous equilibrium (with the new gravity).
-    const RodResult prev = integrate_rod(wire, g1, a, ro);
+    const rod::ForwardResult prev = evaluate(wire, g1, a, opt.solve.steps);
     Vec6 pred = normalise(wire, a);
     if (prev.ok) {
       Vec6 r = geometry::log_se3(b1.inverse() * prev.tip);
       r.tail<3>() /= wire.L;
-      const Vec6 step = -Eigen::PartialPivLU<Mat6>(scaled(wire, prev.jacobian)).solve(r);
+      const Vec6 step =
+          -Eigen::PartialPivLU<Mat6>(rod::dimensionless_jacobian(wire.params(), prev.jacobian)).solve(r);
       if (step.allFinite() && step.norm() < opt.solve.max_step) pred += step;
     }
-    const Equilibrium e = solve_equilibrium(wire, g1, b1, denormalise(wire, pred), corrector);
+    Equilibrium e = solve_equilibrium(wire, g1, b1, denormalise(wire, pred), corrector);
     const Vec6 a_hat = normalise(wire, a);
     const Vec6 e_hat = normalise(wire, e.a);
     const double moved = (e_hat - a_hat).norm();
@@ -155,12 +159,43 @@ ContinuationResult continue_homotopy(const Wire& wire, const Homotopy& path, con
       ds *= 0.5;
       continue;
     }
+    if (!e.converged) {
+      // The corrector's small budget ran out: retry with the full solver budget from the last
+      // equilibrium before calling anything a snap.
+      e = solve_equilibrium(wire, g1, b1, a, opt.solve);
+      const double moved_full = (normalise(wire, e.a) - a_hat).norm();
+      if (e.converged && e.stable && moved_full <= opt.jump_tolerance) {
+        s = s1;
+        a = e.a;
+        res.path.push_back({s, b1, a, true, false, e.energy});
+        res.energy = e.energy;
+        continue;
+      }
+      // No solution near a well-conditioned equilibrium is a solver failure; near a singular
+      // J(L) (the branch folds: σ_min of the dimensionless Ĵ(L) below kFoldSingular) it is the
+      // end of the branch, and the wire snaps.
+      rod::ForwardOptions fo = wire.model_options(g1, opt.solve.steps);
+      fo.stability = false;
+      const rod::ForwardResult last = rod::forward(wire.params(), a, fo);
+      const bool fold = last.ok && singular_ratio_min(rod::dimensionless_jacobian(
+                                       wire.params(), last.jacobian)) < kFoldSingular;
+      if (!e.converged && !fold) {
+        // A solver failure is not a physical snap: report it as what it is.
+        res.error = "equilibrium solver failed at s = " + std::to_string(s1) + ": " + e.error;
+        res.solver_failed = true;
+        res.s = s;
+        res.a = a;
+        res.b = path.b(s);
+        res.stable = true;
+        return res;
+      }
+    }
     // The branch ended here: snap.
     Snap snap;
     snap.s = s1;
     snap.b = b1;
     snap.a_before = a;
-    snap.reason = !e.converged ? "Newton failed" : (!e.stable ? "stability lost" : "fold");
+    snap.reason = (e.converged && !e.stable) ? "stability lost" : "fold";
     const SnapSearch found = find_stable_equilibrium(wire, g1, b1, a, opt, seed + 7919 * (++snap_count));
     snap.candidates = found.candidates;
     if (!found.found) {

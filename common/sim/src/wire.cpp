@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ftwire/geometry/se3.hpp"
+#include "ftwire/rod/metric.hpp"
 
 namespace ftwire::sim {
 
@@ -38,23 +39,29 @@ double linear_density(double density_kg_m3, double diameter_m) {
 
 double gravity_number(const Wire& w, double g) { return w.rho_a * g * w.L * w.L * w.L / w.c(1); }
 
-Vec6 normalise(const Wire& w, const Vec6& a) {
-  Vec6 n;
-  n.head<3>() = a.head<3>() * (w.L / w.c(1));
-  n.tail<3>() = a.tail<3>() * (w.L * w.L / w.c(1));
-  return n;
+rod::WireParams Wire::params() const {
+  rod::WireParams p;
+  p.c = c;
+  p.L = L;
+  p.u_rest = u_rest;
+  p.radius = radius;
+  return p;
 }
 
-Vec6 denormalise(const Wire& w, const Vec6& a_hat) {
-  Vec6 a;
-  a.head<3>() = a_hat.head<3>() * (w.c(1) / w.L);
-  a.tail<3>() = a_hat.tail<3>() * (w.c(1) / (w.L * w.L));
-  return a;
+rod::ForwardOptions Wire::model_options(const Vec3& gravity_base, int steps) const {
+  rod::ForwardOptions o;
+  o.points = 2;
+  o.self_intersection = false;
+  o.load = weight(gravity_base);
+  o.steps = steps;
+  return o;
 }
 
-double distance(const Wire& w, const Vec6& a, const Vec6& b) {
-  return (normalise(w, a) - normalise(w, b)).norm();
-}
+Vec6 normalise(const Wire& w, const Vec6& a) { return rod::normalise(w.params(), a); }
+
+Vec6 denormalise(const Wire& w, const Vec6& a_hat) { return rod::denormalise(w.params(), a_hat); }
+
+double distance(const Wire& w, const Vec6& a, const Vec6& b) { return rod::distance(w.params(), a, b); }
 
 double pose_residual(const Wire& w, const Pose& reference, const Pose& pose) {
   Vec6 r = geometry::log_se3(reference.inverse() * pose);

@@ -35,7 +35,8 @@ std::optional<std::string> WorldConfig::validate() const {
   if (!base_in_world.matrix().allFinite() || (R.transpose() * R - Mat3::Identity()).norm() > 1e-6 ||
       R.determinant() < 0)
     return std::string("base must be a rigid transform");
-  if (rod_steps < 20 || rod_steps > 100000) return std::string("rod_steps must be in [20, 100000]");
+  if (rod_steps != 0 && (rod_steps < 20 || rod_steps > 100000))
+    return std::string("rod_steps must be 0 (the model's rule) or in [20, 100000]");
   if (truth_points < 2 || truth_points > 10000) return std::string("truth_points must be in [2, 10000]");
   if (auto e = sensor.validate()) return e;
   if (auto e = mocap.validate()) return e;
@@ -82,12 +83,11 @@ struct World::Impl {
         mocap(c.mocap, c.seed) {}
 
   std::vector<Vec3> shape(const Vec6& wrench) const {
-    RodOptions o;
-    o.steps = cfg.rod_steps;
-    o.points = cfg.truth_points;
+    rod::ForwardOptions o = cfg.wire.model_options(g_base, cfg.rod_steps);
+    o.points = std::max(2, cfg.truth_points);
     o.jacobian = false;
     o.stability = false;
-    return integrate_rod(cfg.wire, g_base, wrench, o).points;
+    return rod::forward(cfg.wire.params(), wrench, o).points;
   }
 
   void emit(EventType type, const std::string& msg) {
@@ -102,15 +102,14 @@ struct World::Impl {
 World::World(const WorldConfig& config) {
   WorldConfig c = config;
   if (auto e = c.validate()) throw std::invalid_argument(*e);
-  const Vec3 g = gravity_in_base(c.base_in_world, c.gravity);
+  const Vec3 g = rod::gravity_in_base(c.base_in_world, c.gravity);
   Vec6 a0;
   Pose b0;
   if (c.initial_a) {
-    RodOptions o;
-    o.steps = c.rod_steps;
-    const RodResult r = integrate_rod(c.wire, g, *c.initial_a, o);
+    const rod::ForwardResult r =
+        rod::forward(c.wire.params(), *c.initial_a, c.wire.model_options(g, c.rod_steps));
     if (!r.ok) throw std::invalid_argument("initial_a: " + r.error);
-    if (!r.stability.stable) throw std::invalid_argument("initial_a: the equilibrium is unstable");
+    if (!r.stable) throw std::invalid_argument("initial_a: the equilibrium is unstable");
     a0 = *c.initial_a;
     b0 = r.tip;
   } else {
@@ -189,8 +188,10 @@ void World::step(double dt) {
     Vec6 a_c = res.a;
     Pose b_c = res.b;
     if (!res.ok) {
-      m.emit(EventType::kSolverFailure, "no stable equilibrium: " + res.error + "; arm stopped");
-      m.arm.block(res.b, "no stable equilibrium");
+      m.emit(EventType::kSolverFailure,
+             (res.solver_failed ? std::string("") : std::string("no stable equilibrium: ")) + res.error +
+                 "; arm stopped");
+      m.arm.block(res.b, res.solver_failed ? "equilibrium solver failed" : "no stable equilibrium");
     }
     const std::vector<Vec3> pts_c = m.shape(a_c);
     bool blocked = false;

@@ -22,7 +22,7 @@
 /// --sim: the simulator runs in-process (sim::World with its raw sensor model: gripper weight,
 /// bias, cross-talk, quadratic non-linearity, noise; spikes off; bias drift only with --drift,
 /// since a static calibration cannot learn a random walk — re-taring handles it) and the arm walks
-/// through random stable configurations (sensing/sim_recording.hpp); the sensor samples go
+/// through random stable configurations (sim/recording.hpp); the sensor samples go
 /// through the sensing pipeline of a service configured for that sensor (frame of the mounting,
 /// gripper weight compensation, tare bias, no filter, no calibration): the calibration maps THAT
 /// pipeline's wire-frame output to the model wrench, so load it into a pipeline with the same
@@ -66,8 +66,8 @@
 #include "ftwire/sensing/calibration_procedure.hpp"
 #include "ftwire/sensing/loaded_model_wrench.hpp"
 #include "ftwire/sensing/rod_model_wrench.hpp"
-#include "ftwire/sensing/sim_recording.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "ftwire/sim/recording.hpp"
 #include "ftwire/sim/world.hpp"
 
 namespace ftwire::cli {
@@ -247,12 +247,12 @@ int run(const Options& o) {
     } catch (const std::invalid_argument& e) {
       throw BadInput(std::string("simulator: ") + e.what());
     }
-    sensing::Pipeline pipeline(sensing::pipeline_config_for(wc.sensor, wc.gravity));
-    sensing::SimRecordOptions ro;
+    sensing::Pipeline pipeline(sim::pipeline_config_for(wc.sensor, wc.gravity));
+    sim::SimRecordOptions ro;
     ro.samples = static_cast<int>(samples);
     ro.average = static_cast<int>(average);
     ro.seed = static_cast<std::uint64_t>(seed);
-    const sensing::SimRecordResult rec = sensing::record_sim(*world, pipeline, params, ro);
+    const sim::SimRecordResult rec = sim::record_sim(*world, pipeline, params, ro);
     if (!rec.ok) throw std::runtime_error(rec.error);
     std::vector<geometry::Vec6> truth;
     for (const auto& r : rec.records) {

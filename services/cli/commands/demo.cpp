@@ -20,9 +20,9 @@
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/rod/shooting.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/world.hpp"
 #include "system/shape_error.hpp"
 #include "system/system.hpp"
@@ -150,7 +150,7 @@ void Demo::run_goal(int index, const Vec6& a_goal) {
   // The goal shape is the identified model's shape at the goal wrench, with the wire's weight
   // (the demo keeps the world's default base pose, so gravity in the base frame is known).
   const int m = static_cast<int>(std::max<std::size_t>(2, g.true_shape.size()));
-  const geometry::Vec3 g_base = sim::gravity_in_base(sim::WorldConfig::default_base(),
+  const geometry::Vec3 g_base = rod::gravity_in_base(sim::WorldConfig::default_base(),
                                                      geometry::Vec3(0.0, 0.0, -sim::kStandardGravity));
   g.goal_shape = system::loaded_model_shape(identified_, rho_a_, g_base, a_goal, m);
   g.shape_error_mm = system::rms_mm(g.true_shape, g.goal_shape);

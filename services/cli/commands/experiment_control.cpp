@@ -49,8 +49,8 @@
 #include "ftwire/control/experiment_pairs.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/geometry/se3.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/sim/equilibrium.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/world.hpp"
 #include "system/experiments.hpp"
@@ -207,7 +207,7 @@ void ControlExperiment::run_condition(bool noise, const std::vector<Pair>& pairs
           t.shape_error_mm = system::rms_mm(
               truth, system::loaded_model_shape(
                          id.params, w.rho_a,
-                         sim::gravity_in_base(sim::WorldConfig::default_base(),
+                         rod::gravity_in_base(sim::WorldConfig::default_base(),
                                               geometry::Vec3(0.0, 0.0, -sim::kStandardGravity)),
                          pairs[i].goal, static_cast<int>(truth.size())));
           if (const auto sh = sys.shape())

@@ -60,7 +60,7 @@
 #include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/model.hpp"
 #include "ftwire/planning/problem.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/world.hpp"
 #include "system/experiments.hpp"
@@ -333,7 +333,7 @@ int PlanExperiment::run() {
     problem_ = planning::load_problem(opt_.scene);
     const auto truth = sim::preset(opt_.preset);
     rho_a_ = truth.rho_a;
-    g_base_ = sim::gravity_in_base(sim::WorldConfig::default_base(),
+    g_base_ = rod::gravity_in_base(sim::WorldConfig::default_base(),
                                    geometry::Vec3(0.0, 0.0, -sim::kStandardGravity));
     if ((truth.c - problem_.wire.c).norm() > 1e-9 * truth.c.norm() ||
         std::abs(truth.L - problem_.wire.L) > 1e-9 || std::abs(truth.radius - problem_.wire.radius) > 1e-12) {

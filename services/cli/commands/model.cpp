@@ -1,6 +1,6 @@
 /// `ftwire model forward|shoot|fit`: the rod model on JSON lines (stdin → stdout, in order).
-/// Schemas: common/rod/README.md. A bad line is answered by {"error": "..."} and makes the
-/// exit code 2 once all lines are answered.
+/// Schemas: common/rod/README.md. A bad line (including one that is not UTF-8) is answered by
+/// {"error": "..."} and makes the exit code 2 once all lines are answered (json_requests.hpp).
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -10,6 +10,7 @@
 #include "ftwire/rod/shape_fit.hpp"
 #include "ftwire/rod/shooting.hpp"
 #include "json_lines.hpp"
+#include "json_requests.hpp"
 
 namespace ftwire::cli {
 namespace {
@@ -136,14 +137,20 @@ std::function<int()> setup_model(CLI::App& app) {
   auto* sht = app.add_subcommand("shoot", "tip pose b + seed -> a (damped Newton)");
   auto* fit = app.add_subcommand("fit", "markers -> a (global stage + Levenberg-Marquardt)");
   return [fwd, sht, fit]() -> int {
-    if (fwd->parsed()) return run_json_lines(&do_forward);
-    if (sht->parsed()) return run_json_lines(&do_shoot);
-    if (fit->parsed()) return run_json_lines(&do_fit);
+    for (auto* sub : {fwd, sht, fit})
+      if (sub->parsed()) return serve_json_lines(model_handler(sub->get_name()));
     return 1;
   };
 }
 
 }  // namespace
+
+JsonHandler model_handler(std::string_view sub) {
+  if (sub == "forward") return &do_forward;
+  if (sub == "shoot") return &do_shoot;
+  if (sub == "fit") return &do_fit;
+  return {};
+}
 
 FTWIRE_COMMAND("model", setup_model);
 

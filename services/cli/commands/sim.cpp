@@ -6,8 +6,8 @@
 /// keys. Out: {"a": [6] (base frame, wrench on the base gripper, torque first), "points":
 /// [[x, y, z]…] (m points, base frame, t_k = k·L/(m−1)), "stable": bool, "residual": x}. Without
 /// a seed the solve starts from the gravity-free solution (common/sim equilibrium.hpp,
-/// solve_cold). A bad line is answered by {"error": "..."} and makes the exit code 2 once all
-/// lines are answered.
+/// solve_cold). A bad line (including one that is not UTF-8) is answered by {"error": "..."} and
+/// makes the exit code 2 once all lines are answered (json_requests.hpp).
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -16,6 +16,7 @@
 #include "ftwire/sim/equilibrium.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "json_lines.hpp"
+#include "json_requests.hpp"
 
 namespace ftwire::cli {
 namespace {
@@ -73,7 +74,7 @@ json equilibrium(const json& in) {
   const int m = json_int_in(in, "points", 2, 100000, 50);
   if (b.translation().norm() > w.L)
     throw std::invalid_argument("\"b\" is farther from the base than the wire length");
-  const Vec3 g = sim::gravity_in_base(base, g_world);
+  const Vec3 g = rod::gravity_in_base(base, g_world);
   sim::Equilibrium e;
   if (in.contains("seed")) {
     const Vec6 seed = json_vector<6>(in, "seed");
@@ -86,16 +87,16 @@ json equilibrium(const json& in) {
     e = sim::solve_cold(w, g, b);
   }
   if (!e.converged) throw std::runtime_error("no equilibrium found: " + e.error);
-  sim::RodOptions o;
+  rod::ForwardOptions o = w.model_options(g);
   o.points = m;
-  const sim::RodResult r = sim::integrate_rod(w, g, e.a, o);
+  const rod::ForwardResult r = rod::forward(w.params(), e.a, o);
   if (!r.ok) throw std::runtime_error(r.error);
   json out;
   out["a"] = json::array();
   for (int i = 0; i < 6; ++i) out["a"].push_back(e.a(i));
   out["points"] = json::array();
   for (const Vec3& p : r.points) out["points"].push_back({p(0), p(1), p(2)});
-  out["stable"] = r.stability.stable;
+  out["stable"] = r.stable;
   out["residual"] = sim::pose_residual(w, b, r.tip);
   return out;
 }
@@ -105,10 +106,15 @@ std::function<int()> setup_sim(CLI::App& app) {
       "Simulated world (gravity-loaded wire) on JSON lines: equilibrium (schema: common/sim/README.md)");
   app.require_subcommand(1);
   auto* eq = app.add_subcommand("equilibrium", "tip pose b (+ wire, gravity, base) -> a, shape, stability");
-  return [eq]() -> int { return eq->parsed() ? run_json_lines(&equilibrium) : 1; };
+  return [eq]() -> int { return eq->parsed() ? serve_json_lines(sim_handler(eq->get_name())) : 1; };
 }
 
 }  // namespace
+
+JsonHandler sim_handler(std::string_view sub) {
+  if (sub == "equilibrium") return &equilibrium;
+  return {};
+}
 
 FTWIRE_COMMAND("sim", setup_sim);
 

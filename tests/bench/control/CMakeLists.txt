@@ -1,4 +1,4 @@
 if(NOT TARGET ftwire_control)
   return()
 endif()
-ftwire_add_benchmark(bench_control SOURCES bench_control.cpp DEPS ftwire::control)
+ftwire_add_benchmark(bench_control SOURCES bench_control.cpp DEPS ftwire::control ftwire::sim)

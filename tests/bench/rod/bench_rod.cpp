@@ -64,6 +64,29 @@ void BM_ForwardShapeJacobianStabilityModerate(benchmark::State& st) {
 }
 BENCHMARK(BM_ForwardShapeJacobianStabilityModerate)->Unit(benchmark::kMicrosecond);
 
+/// The same rod under its weight (Nitinol 2 mm: ρA = 0.02026 kg/m, g along −z of the base
+/// frame, γ ≈ 2): one model, its loaded sixth-order step (issue 13 target: ≤ 1.5× weightless).
+ForwardOptions loaded_options() {
+  ForwardOptions o;
+  o.points = 100;
+  o.load = Vec3(0.0, 0.0, -0.02026 * 9.80665);
+  return o;
+}
+
+void BM_ForwardShapeJacobianStabilityLoaded(benchmark::State& st) {
+  const WireParams p = wire();
+  const ForwardOptions o = loaded_options();
+  for (auto _ : st) benchmark::DoNotOptimize(forward(p, typical(), o));
+}
+BENCHMARK(BM_ForwardShapeJacobianStabilityLoaded)->Unit(benchmark::kMicrosecond);
+
+void BM_ForwardShapeJacobianStabilityModerateLoaded(benchmark::State& st) {
+  const WireParams p = wire();
+  const ForwardOptions o = loaded_options();
+  for (auto _ : st) benchmark::DoNotOptimize(forward(p, moderate(), o));
+}
+BENCHMARK(BM_ForwardShapeJacobianStabilityModerateLoaded)->Unit(benchmark::kMicrosecond);
+
 void BM_ShootFromFivePercentSeed(benchmark::State& st) {
   const WireParams p = wire();
   Vec6 a;

@@ -6,7 +6,7 @@
 /// flag from an ArmState published every 20 ms (truth_rate_hz 50) AFTER that tick's wrench
 /// samples, no motion prediction.
 ///
-/// The arm walks through random stable configurations (sensing/sim_recording.hpp), pausing a
+/// The arm walks through random stable configurations (sim/recording.hpp), pausing a
 /// random 0.2–2 s at each; some straight-line motions hit the post (the simulator stops the arm
 /// and adds the contact wrench), most do not; after a hit the arm goes back to where that motion
 /// started. Arm positioning noise off (as in the demo).
@@ -37,7 +37,7 @@
 #include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/sensing/collision_detector.hpp"
 #include "ftwire/sensing/motion_alignment.hpp"
-#include "ftwire/sensing/sim_recording.hpp"
+#include "ftwire/sim/recording.hpp"
 
 namespace {
 namespace sensing = ftwire::sensing;
@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  sensing::PipelineConfig pc = sensing::pipeline_config_for(wc.sensor, wc.gravity);
+  sensing::PipelineConfig pc = sim::pipeline_config_for(wc.sensor, wc.gravity);
   pc.filter.type = sensing::FilterType::kButterworth2;
   pc.filter.cutoff_hz = 20.0;
   pc.filter.rate_hz = wc.sensor.rate_hz;
@@ -260,7 +260,7 @@ int main(int argc, char** argv) {
   const auto t_wall = std::chrono::steady_clock::now();
   bool was_moving = false;
   std::int64_t contact_since = -1;
-  sensing::SimWalkOptions walk;
+  sim::SimWalkOptions walk;
   int retreats = 0;
   std::vector<double> contact_hat;  // |normalised contact wrench| at each onset
 
@@ -339,7 +339,7 @@ int main(int argc, char** argv) {
   };
 
   while (world.time_ns() < end_ns) {
-    auto next = sensing::detail::next_pose(model, a_walk, walk, rng);
+    auto next = sim::detail::next_pose(model, a_walk, walk, rng);
     if (!next) {
       a_walk = ftwire::rod::denormalise(model, (Vec6() << 0.0, 0.5, -1.0, 0.5, 1.0, 2.0).finished());
       continue;

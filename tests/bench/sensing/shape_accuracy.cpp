@@ -41,8 +41,8 @@
 #include "ftwire/sensing/calibration_fit.hpp"
 #include "ftwire/sensing/loaded_model_wrench.hpp"
 #include "ftwire/sensing/rod_model_wrench.hpp"
-#include "ftwire/sensing/sim_recording.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "ftwire/sim/recording.hpp"
 
 namespace {
 namespace sensing = ftwire::sensing;
@@ -80,7 +80,7 @@ sim::WorldConfig world(const std::string& preset, std::uint64_t seed, bool calib
 }
 
 sensing::PipelineConfig service_pipeline(const sim::WorldConfig& wc) {
-  sensing::PipelineConfig pc = sensing::pipeline_config_for(wc.sensor, wc.gravity);
+  sensing::PipelineConfig pc = sim::pipeline_config_for(wc.sensor, wc.gravity);
   pc.filter.type = sensing::FilterType::kButterworth2;
   pc.filter.cutoff_hz = 20.0;
   pc.filter.rate_hz = wc.sensor.rate_hz;
@@ -144,10 +144,10 @@ int main(int argc, char** argv) {
       const sim::WorldConfig wc = world(preset.name, 1, true, false);
       sim::World w(wc);
       sensing::Pipeline p(service_pipeline(wc));
-      sensing::SimRecordOptions o;
+      sim::SimRecordOptions o;
       o.samples = n_cal;
       o.seed = 1;
-      const auto rec = sensing::record_sim(w, p, model, o);
+      const auto rec = sim::record_sim(w, p, model, o);
       if (!rec.ok) {
         cal_note = rec.error;
       } else {
@@ -195,11 +195,11 @@ int main(int argc, char** argv) {
     const sim::WorldConfig wc = world(preset.name, 2, false, drift);
     sim::World w(wc);
     sensing::Pipeline p(service_pipeline(wc));
-    sensing::SimRecordOptions o;
+    sim::SimRecordOptions o;
     o.samples = n_eval;
     o.average = 20;
     o.seed = 2;
-    const auto rec = sensing::record_sim(w, p, model, o);
+    const auto rec = sim::record_sim(w, p, model, o);
     if (!rec.ok) {
       std::printf("%-16s evaluation failed: %s\n", preset.name.c_str(), rec.error.c_str());
       continue;

@@ -10,6 +10,7 @@
 namespace {
 
 using namespace ftwire::sim;
+namespace rod = ftwire::rod;
 
 const Vec3 kG(0, 0, -kStandardGravity);
 
@@ -23,7 +24,9 @@ Pose start_pose(const Wire& w) {
 void BM_ForwardWithJacobianAndStability(benchmark::State& st) {
   const Wire w = wire_presets()[static_cast<std::size_t>(st.range(0))].wire;
   const Vec6 a = denormalise(w, (Vec6() << 0.2, 1.0, 3.0, -5.0, 2.0, 1.0).finished());
-  for (auto _ : st) benchmark::DoNotOptimize(integrate_rod(w, kG, a, RodOptions{}));
+  const rod::WireParams p = w.params();
+  const rod::ForwardOptions o = w.model_options(kG);
+  for (auto _ : st) benchmark::DoNotOptimize(rod::forward(p, a, o));
   st.SetLabel(wire_presets()[static_cast<std::size_t>(st.range(0))].name);
 }
 BENCHMARK(BM_ForwardWithJacobianAndStability)->DenseRange(0, 5)->Unit(benchmark::kMicrosecond);
@@ -83,8 +86,12 @@ void BM_GravityEffect(benchmark::State& st) {
       const Equilibrium e = add_gravity(w, kG, b, f.a);
       if (!e.converged) continue;
       ++solved;
-      const RodResult rf = integrate_rod(w, Vec3::Zero(), f.a, RodOptions{.points = 101});
-      const RodResult re = integrate_rod(w, kG, e.a, RodOptions{.points = 101});
+      rod::ForwardOptions of = w.model_options(Vec3::Zero());
+      of.points = 101;
+      rod::ForwardOptions oe = w.model_options(kG);
+      oe.points = 101;
+      const rod::ForwardResult rf = rod::forward(w.params(), f.a, of);
+      const rod::ForwardResult re = rod::forward(w.params(), e.a, oe);
       for (std::size_t i = 0; i < rf.points.size(); ++i)
         max_shape = std::max(max_shape, (rf.points[i] - re.points[i]).norm());
       max_force = std::max(max_force, (e.a.tail<3>() - f.a.tail<3>()).norm());

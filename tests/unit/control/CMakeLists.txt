@@ -5,5 +5,5 @@ ftwire_add_gtest(control_law_test SOURCES law_test.cpp DEPS ftwire::control LABE
 ftwire_add_gtest(control_feedback_test SOURCES feedback_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 60)
 ftwire_add_gtest(control_controller_test SOURCES controller_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 300)
 ftwire_add_gtest(control_pairs_test SOURCES pairs_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 120)
-ftwire_add_gtest(control_forward_model_test SOURCES forward_model_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 120)
-ftwire_add_gtest(control_motion_jacobian_test SOURCES motion_jacobian_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 120)
+ftwire_add_gtest(control_forward_model_test SOURCES forward_model_test.cpp DEPS ftwire::control ftwire::sim LABELS unit TIMEOUT 120)
+ftwire_add_gtest(control_motion_jacobian_test SOURCES motion_jacobian_test.cpp DEPS ftwire::control ftwire::sim LABELS unit TIMEOUT 120)

@@ -13,10 +13,9 @@
 #include "ftwire/control/safety.hpp"
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
-#include "ftwire/sim/wire_from_params.hpp"
 #include "heavy_wire.hpp"
 
 namespace ftwire::control {
@@ -46,13 +45,16 @@ TEST(ForwardModel, InactiveLoadingIsTheWeightlessRodExactlyAndActiveIsTheSimulat
   const ModelPoint loaded = evaluate_model(h.p, h.load, a, true, false);
   ASSERT_TRUE(loaded.ok) << loaded.error;
   EXPECT_FALSE(loaded.singular);
-  sim::RodOptions o;
-  o.steps = 2000;
+  rod::ForwardOptions o;
+  o.points = 2;
+  o.steps = 400;
   o.stability = false;
-  const sim::RodResult fine =
-      sim::integrate_rod(sim::wire_from_params(h.p, h.load.line_density_kg_m), h.load.gravity_base, a, o);
+  o.integrator = rod::Integrator::kCvode;  // the adaptive reference of the same loaded equations
+  o.rtol = 1e-11;
+  o.load = rod::weight(h.load.line_density_kg_m, h.load.gravity_base);
+  const rod::ForwardResult fine = rod::forward(h.p, a, o);
   ASSERT_TRUE(fine.ok);
-  EXPECT_LT(pose_gap(loaded.tip, fine.tip), 1e-6) << "the loaded model is the simulator's rod";
+  EXPECT_LT(pose_gap(loaded.tip, fine.tip), 1e-6) << "the loaded model is the rod under its weight";
   const double sag = (loaded.tip.translation() - fr.tip.translation()).norm();
   EXPECT_GT(sag, 0.01) << "the weight moves the tip of this wire by centimetres";
   std::printf("[ measured ] tip moved by the weight: %.1f mm\n", sag * 1e3);

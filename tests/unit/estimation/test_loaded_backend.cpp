@@ -53,10 +53,10 @@ TEST(LoadedBackend, WeightlessEqualsAnalyticToIntegrationError) {
     const double d200 = weightless_gap(rho, g, 200, &same);
     const double d400 = weightless_gap(rho, g, 400);
     EXPECT_TRUE(same) << "stability / singular flags differ";
-    // Two different fourth-order RK4 schemes (quaternion RK4 vs Lie-group RK4) on the same ODE:
-    // they agree to O(h⁴) (h = L/200, curvatures ~ 1/m: ~1e-12 m); 1e-9·L leaves a margin of
-    // ~500. Doubling the steps must shrink the gap about 16× (≥ 8× asserted) unless it is
-    // already at round-off.
+    // Two different schemes on the same ODE (the loaded backend's sixth-order step, the analytic
+    // backend's Lie-group RK4): they agree to O(h⁴) (h = L/200, curvatures ~ 1/m: ~1e-12 m);
+    // 1e-9·L leaves a margin of ~500. Doubling the steps must shrink the gap about 16× (≥ 8× asserted) unless
+    // it is already at round-off.
     EXPECT_LT(d200, 1e-9 * L) << "rho " << rho;
     EXPECT_TRUE(d400 < d200 / 8.0 || d400 < 1e-12 * L) << "d200 " << d200 << " d400 " << d400;
   }
@@ -121,7 +121,7 @@ TEST(LoadedBackend, TipEqualsSimulatorEquilibrium) {
   // the world's default orientation. The equilibrium wrench a fed back must give the tip b.
   const sim::Wire wire = sim::preset("nitinol-2mm-820");
   ASSERT_GT(sim::gravity_number(wire), 1.0);
-  const Vec3 g_base = sim::gravity_in_base(sim::WorldConfig::default_base(), Vec3(0, 0, -kG));
+  const Vec3 g_base = rod::gravity_in_base(sim::WorldConfig::default_base(), Vec3(0, 0, -kG));
   rod::WireParams p;
   p.c = wire.c;
   p.L = wire.L;
@@ -136,15 +136,15 @@ TEST(LoadedBackend, TipEqualsSimulatorEquilibrium) {
 
   ShapeOptions o;
   o.points = 41;
-  o.steps = 200;  // the solver's grid: agreement to its tolerance (1e-10)
+  o.steps = 400;  // a fine grid: agreement to the solver's own truncation error (≤ 5e-7·L)
   o.line_density_kg_m = wire.rho_a;
   o.gravity_base = g_base;
   LoadedBackend loaded(p, o);
   const auto e = loaded.estimate(eq.a);
   ASSERT_TRUE(e.ok) << e.error;
-  EXPECT_LT(sim::pose_residual(wire, b, e.tip), 1e-8);
+  EXPECT_LT(sim::pose_residual(wire, b, e.tip), 2e-6);
   EXPECT_EQ(e.stable, eq.stable);
-  // Default step rule (≥ 200 steps): the same pose to integration error.
+  // Default step rule: the same pose to integration error.
   o.steps = 0;
   LoadedBackend fine(p, o);
   EXPECT_LT(sim::pose_residual(wire, b, fine.estimate(eq.a).tip), 1e-6);

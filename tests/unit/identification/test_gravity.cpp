@@ -11,8 +11,9 @@
 #include "ftwire/identification/estimator.hpp"
 #include "ftwire/identification/model.hpp"
 #include "ftwire/identification/persistence.hpp"
+#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "synthetic.hpp"
 
 namespace ftwire::identification {
@@ -28,14 +29,11 @@ rod::WireParams truth_2mm_820() { return syn::params_of(syn::nitinol_presets()[1
 /// Random walk of n stable loaded configurations (normalised step `step`), gravity g_base.
 std::vector<Sample> loaded_walk(const rod::WireParams& truth, double rho_a, const Vec3& g_base, int n,
                                 std::uint64_t seed, double step = 0.5) {
-  sim::Wire w;
-  w.c = truth.c;
-  w.L = truth.L;
-  w.rho_a = rho_a;
-  sim::RodOptions ro;
-  ro.steps = 1000;
-  ro.jacobian = true;
-  ro.stability = true;
+  rod::ForwardOptions ro;
+  ro.points = 2;
+  ro.steps = 400;
+  ro.self_intersection = false;
+  ro.load = rod::weight(rho_a, g_base);
   Rng rng(seed);
   Vec6 a_hat = (Vec6() << 0.8, 2.0, -1.5, 1.0, 3.0, -2.0).finished();
   std::vector<Sample> out;
@@ -48,8 +46,8 @@ std::vector<Sample> loaded_walk(const rod::WireParams& truth, double rho_a, cons
       }
       const Vec6 a = rod::denormalise(truth, trial);
       if (rod::is_singular(truth, a)) continue;
-      const sim::RodResult r = sim::integrate_rod(w, g_base, a, ro);
-      if (!r.ok || !r.stability.stable) continue;
+      const rod::ForwardResult r = rod::forward(truth, a, ro);
+      if (!r.ok || !r.stable) continue;
       Sample s;
       s.t = 0.1 * i;
       s.a = a;

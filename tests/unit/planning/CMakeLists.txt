@@ -1,11 +1,8 @@
 # Planning tests need the analytic model (ftwire::rod); skipped while it is not built.
 if(TARGET ftwire_rod)
   ftwire_add_gtest(test_planning
-    SOURCES test_validity.cpp test_planner.cpp
+    SOURCES test_validity.cpp test_planner.cpp test_loaded_model.cpp
     DEPS ftwire::planning
     LABELS unit planning
     TIMEOUT 60)
-  if(TARGET ftwire_sim)
-    target_sources(test_planning PRIVATE test_loaded_model.cpp)
-  endif()
 endif()

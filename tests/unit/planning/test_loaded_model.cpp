@@ -1,6 +1,7 @@
 // Gravity-loaded planning model: weightless limit, tip = the heavy wire's equilibrium (checked by
-// the simulator's Newton solver), sag direction, bad input, and a narrow-passage plan whose
-// waypoints are re-validated with the loaded rod and a fresh FCL checker.
+// the equilibrium solver from a perturbed seed), sag direction, bad input, and a narrow-passage
+// plan whose waypoints are re-validated with the adaptive CVODE integration of the loaded rod and
+// a fresh FCL checker.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,9 +11,10 @@
 #include "ftwire/collision/checker.hpp"
 #include "ftwire/planning/heavy_problem.hpp"
 #include "ftwire/planning/model.hpp"
+#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
-#include "ftwire/sim/equilibrium.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/rod/shooting.hpp"
 
 namespace ftwire::planning {
 namespace {
@@ -24,13 +26,16 @@ using test::scene_path;
 constexpr double kRhoA = 0.0203;  // 2 mm Nitinol, kg/m
 const Vec3 kDown(0.0, 0.0, -9.80665);
 
-sim::Wire heavy(const rod::WireParams& p, double rho_a) {
-  sim::Wire w;
-  w.c = p.c;
-  w.L = p.L;
-  w.radius = p.radius;
-  w.rho_a = rho_a;
-  return w;
+/// The loaded rod through CVODE (adaptive, rtol 1e-10): an integration independent of the
+/// model's fixed-step path.
+rod::ForwardResult reference(const rod::WireParams& p, const Vec6& a, int points) {
+  rod::ForwardOptions o;
+  o.points = points;
+  o.integrator = rod::Integrator::kCvode;
+  o.rtol = 1e-10;
+  o.self_intersection = false;
+  o.load = rod::weight(kRhoA, kDown);
+  return rod::forward(p, a, o);
 }
 
 TEST(LoadedModel, WeightlessIsTheRodModel) {
@@ -53,7 +58,6 @@ TEST(LoadedModel, WeightlessIsTheRodModel) {
 TEST(LoadedModel, TipIsTheHeavyWiresEquilibrium) {
   const Problem p = load_problem(scene_path("narrow_passage"));
   const auto model = make_loaded_rod_model(p.wire, kRhoA, kDown, 41);
-  const sim::Wire w = heavy(p.wire, kRhoA);
   for (const Vec6& x :
        {hat(0, 0, 2.5, 0, 0, 0), hat(0.2, -0.5, 1.5, -1, 1, 0.5), hat(0, 0.3, 0.5, 2, 0, 1)}) {
     const Vec6 a = from_hat(p, x);
@@ -62,12 +66,15 @@ TEST(LoadedModel, TipIsTheHeavyWiresEquilibrium) {
     ASSERT_EQ(s.points.size(), 41u);
     EXPECT_LT(s.points.front().norm(), 1e-12);
     EXPECT_LT((s.points.back() - s.tip.translation()).norm(), 1e-9);
-    // Newton on the tip pose (the simulator's solver, not this model's code) from a seed 5 % off
-    // must come back to a: the model's b is the equilibrium pose of the heavy wire for a.
-    const auto e = sim::solve_equilibrium(w, kDown, s.tip, a * 1.05);
+    // Newton on the tip pose from a seed 5 % off must come back to a: the model's b is the
+    // equilibrium pose of the heavy wire for a.
+    rod::ShootOptions so;
+    so.forward.load = rod::weight(kRhoA, kDown);
+    const auto e = rod::shoot(p.wire, s.tip, a * 1.05, so);
     ASSERT_TRUE(e.converged) << e.error;
     EXPECT_LT(rod::distance(p.wire, e.a, a), 1e-6);
     EXPECT_EQ(e.stable, s.stable);
+    EXPECT_LT((reference(p.wire, a, 2).tip.translation() - s.tip.translation()).norm(), 1e-6);
   }
 }
 
@@ -125,13 +132,10 @@ TEST(LoadedModel, NarrowPassagePlanIsCollisionFreeForTheHeavyWire) {
   // Start and goal: the heavy wire's equilibria at the weightless start and goal poses.
   const HeavyProblem hp = heavy_problem(p, kRhoA, kDown);
   ASSERT_TRUE(hp.ok) << hp.error;
-  const sim::Wire w = heavy(p.wire, kRhoA);
   for (const auto& [a, b] :
        {std::pair{hp.problem.start, hp.b_start}, std::pair{hp.problem.goal, hp.b_goal}}) {
     // The heavy start/goal hold the gripper where the weightless ones do (the loaded tip of a is b).
-    sim::RodOptions ro;
-    ro.points = 2;
-    const auto tip = sim::integrate_rod(w, kDown, a, ro).tip;
+    const auto tip = reference(p.wire, a, 2).tip;
     EXPECT_LT((tip.translation() - b.translation()).norm(), 1e-6);
   }
   EXPECT_GT(rod::distance(p.wire, hp.problem.start, p.start), 0.1) << "gravity must change the wrench";
@@ -143,14 +147,11 @@ TEST(LoadedModel, NarrowPassagePlanIsCollisionFreeForTheHeavyWire) {
   const auto r = planner.plan(q);
   ASSERT_TRUE(r.ok()) << r.reason;
   collision::CollisionChecker fcl(p.scene, {p.wire.radius, p.config.collision_margin});
-  sim::RodOptions o;
-  o.points = 50;
-  o.steps = 490;  // finer than the model's rule: an independent integration
   for (std::size_t k = 0; k < r.waypoints.size(); ++k) {
     const auto& wp = r.waypoints[k];
-    const auto rr = sim::integrate_rod(w, kDown, wp.a, o);
+    const auto rr = reference(p.wire, wp.a, 50);
     ASSERT_TRUE(rr.ok) << k;
-    EXPECT_TRUE(rr.stability.stable) << "waypoint " << k;
+    EXPECT_TRUE(rr.stable) << "waypoint " << k;
     EXPECT_FALSE(fcl.in_collision(rr.points, rr.tip)) << "waypoint " << k;
     EXPECT_LT((wp.b.translation() - rr.tip.translation()).norm(), 1e-5) << k;
   }

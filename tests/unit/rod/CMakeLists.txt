@@ -3,3 +3,5 @@ ftwire_add_gtest(rod_forward_test SOURCES forward_test.cpp DEPS ${_rod_test_deps
 ftwire_add_gtest(rod_stability_test SOURCES stability_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
 ftwire_add_gtest(rod_inverse_test SOURCES inverse_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
 ftwire_add_gtest(rod_real_data_test SOURCES real_data_test.cpp DEPS ${_rod_test_deps} LABELS unit data TIMEOUT 300)
+ftwire_add_gtest(rod_loaded_test SOURCES loaded_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 120)
+ftwire_add_gtest(rod_stability_oracle_test SOURCES stability_oracle_test.cpp DEPS ${_rod_test_deps} LABELS unit TIMEOUT 300)

@@ -5,9 +5,9 @@ ftwire_add_gtest(test_sensing
 ftwire_add_gtest(test_sensing_netft
   SOURCES test_netft.cpp
   DEPS ftwire::sensing Threads::Threads LABELS unit TIMEOUT 60)
-# Gravity-aware model wrench (header-only, needs the simulator's loaded rod and common/rod).
-if(TARGET ftwire_sensing_sim)
+# Gravity-aware model wrench (header-only, needs common/rod; the test takes its wire from the simulator presets).
+if(TARGET ftwire_sim_recording)
   ftwire_add_gtest(test_sensing_loaded_fit
     SOURCES test_loaded_model_wrench.cpp
-    DEPS ftwire::sensing_sim LABELS unit TIMEOUT 120)
+    DEPS ftwire::sim_recording LABELS unit TIMEOUT 120)
 endif()

@@ -10,8 +10,8 @@
 #include "ftwire/rod/shape_fit.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
 #include "ftwire/sensing/loaded_model_wrench.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/presets.hpp"
+#include "ftwire/sim/wire.hpp"
 
 namespace {
 namespace sensing = ftwire::sensing;
@@ -30,7 +30,7 @@ struct Case {
 
 /// nitinol-2mm-820 (gravity number ≈ 1: the weight matters), base tangent horizontal, markers
 /// at t = j·L/10 (j = 1..10) on the loaded centreline: nodes of the fit's own 81-point polyline,
-/// so the true a has zero residual up to the RK4 step difference.
+/// so the true a has zero residual up to the step-count difference.
 Case make_case(const Vec6& a_hat, const Vec3& g) {
   Case c;
   const sim::Wire w = sim::preset("nitinol-2mm-820");
@@ -40,10 +40,9 @@ Case make_case(const Vec6& a_hat, const Vec3& g) {
   c.rho_a = w.rho_a;
   c.g = g;
   c.a = rod::denormalise(c.params, a_hat);
-  sim::RodOptions ro;
+  rod::ForwardOptions ro = w.model_options(g, 400);
   ro.points = 81;
-  ro.steps = 800;
-  const sim::RodResult r = sim::integrate_rod(w, g, c.a, ro);
+  const rod::ForwardResult r = rod::forward(w.params(), c.a, ro);
   EXPECT_TRUE(r.ok) << r.error;
   for (int j = 1; j <= 10; ++j) c.markers.push_back(r.points.at(static_cast<std::size_t>(8 * j)));
   return c;

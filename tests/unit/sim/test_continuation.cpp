@@ -16,9 +16,11 @@ void expect_continuous(const Wire& w, const Vec6& a0, const ContinuationResult& 
   Vec6 prev = a0;
   for (std::size_t k = 0; k < c.path.size(); ++k) {
     const PathPoint& p = c.path[k];
-    const RodResult r = integrate_rod(w, kG, p.a, RodOptions{.steps = 200});
-    EXPECT_LT(pose_residual(w, p.b, r.tip), 1e-9) << "point " << k;
-    EXPECT_TRUE(r.stability.stable) << "point " << k;
+    // The solver fixes its step count at its seed, the check uses the rule at p.a: the two grids
+    // agree to the model's discretisation error (≤ 5e-7·L, rod/stability.hpp).
+    const rod::ForwardResult r = rod::forward(w.params(), p.a, w.model_options(kG));
+    EXPECT_LT(pose_residual(w, p.b, r.tip), 1e-6) << "point " << k;
+    EXPECT_TRUE(r.stable) << "point " << k;
     if (!p.snapped && k > 0) {
       const Pose& b0 = c.path[k - 1].b;
       const Pose mid = b0 * geometry::exp_se3(0.5 * geometry::log_se3(b0.inverse() * p.b));
@@ -75,10 +77,10 @@ TEST(Continuation, TwistingTheTipSnapsIntoALoop) {
   ASSERT_FALSE(snaps.empty()) << "no snap after 21 rad of twist";
   const Snap& s = snaps.front();
   // The new state solves the BVP at the snap pose, is stable, far away, and lower in energy.
-  const RodResult after = integrate_rod(w, kG, s.a_after, RodOptions{.steps = 200});
-  const RodResult before = integrate_rod(w, kG, s.a_before, RodOptions{.steps = 200});
-  EXPECT_LT(pose_residual(w, s.b, after.tip), 1e-9);
-  EXPECT_TRUE(after.stability.stable);
+  const rod::ForwardResult after = rod::forward(w.params(), s.a_after, w.model_options(kG));
+  const rod::ForwardResult before = rod::forward(w.params(), s.a_before, w.model_options(kG));
+  EXPECT_LT(pose_residual(w, s.b, after.tip), 1e-6);
+  EXPECT_TRUE(after.stable);
   EXPECT_GT(distance(w, s.a_before, s.a_after), 1.0);
   EXPECT_LT(after.energy, before.energy);
   // The old branch really ended: Newton from the pre-snap state finds no stable nearby solution.

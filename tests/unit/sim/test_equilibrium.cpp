@@ -16,13 +16,18 @@ Vec6 vec6(double a, double b, double c, double d, double e, double f) {
   return (Vec6() << a, b, c, d, e, f).finished();
 }
 
+/// The one rod model for the simulated wire under g (base frame).
+rod::ForwardResult model(const Wire& w, const Vec3& g, const Vec6& a, int steps = 0) {
+  return rod::forward(w.params(), a, w.model_options(g, steps));
+}
+
 TEST(Equilibrium, NewtonRecoversTheWrenchOfAKnownShape) {
   // b = q(L; a*) from a known a*, Newton from a perturbed seed must return a* (unique nearby).
   for (const char* name : {"nitinol-2mm-820", "nitinol-3mm-910", "cable-3mm-920"}) {
     const Wire w = preset(name);
     const Vec3 g = Vec3(0.3, -0.2, -9.7);
     const Vec6 a_star = denormalise(w, vec6(0.4, 2.0, -3.0, 2.0, 4.0, -3.0));
-    const RodResult r = integrate_rod(w, g, a_star, RodOptions{.steps = 200});
+    const rod::ForwardResult r = model(w, g, a_star);
     ASSERT_TRUE(r.ok);
     const Vec6 seed = denormalise(w, normalise(w, a_star) + vec6(0.2, -0.2, 0.3, 0.5, -0.4, 0.3));
     const Equilibrium e = solve_equilibrium(w, g, r.tip, seed);
@@ -39,16 +44,16 @@ TEST(Equilibrium, BaseReactionBalancesWeightPlusTipWrench) {
   Pose base = Pose::Identity();
   base.linear() = Eigen::AngleAxisd(0.4, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
   const Vec3 g_world(0, 0, -kStandardGravity);
-  const Vec3 g = gravity_in_base(base, g_world);
+  const Vec3 g = rod::gravity_in_base(base, g_world);
   Pose b = Pose::Identity();
   b.translation() = Vec3(0.3, 0.1, -0.05);
   b.linear() = Eigen::AngleAxisd(-0.8, Vec3::UnitZ()).toRotationMatrix();
   const Equilibrium e0 = solve_cold(w, g, b);
   ASSERT_TRUE(e0.converged) << e0.error;
-  // Re-solve on a fine grid so that RK4 truncation (not the balance law) is below 1e-10.
-  const Equilibrium e = solve_equilibrium(w, g, b, e0.a, SolveOptions{.steps = 1000});
+  // Re-solve on a fine grid so that truncation (not the balance law) is below 1e-10.
+  const Equilibrium e = solve_equilibrium(w, g, b, e0.a, SolveOptions{.steps = 400});
   ASSERT_TRUE(e.converged) << e.error;
-  const RodResult r = integrate_rod(w, g, e.a, RodOptions{.steps = 1000});
+  const rod::ForwardResult r = model(w, g, e.a, 400);
   EXPECT_LT(pose_residual(w, b, r.tip), 1e-10);
   const Mat3 Rw = base.linear();
   const Vec3 reaction = Rw * e.a.tail<3>();
@@ -76,50 +81,22 @@ TEST(Equilibrium, ColdStartFindsAStableSolution) {
 }
 
 TEST(Equilibrium, ZeroGravityEqualsGravityFreeModel) {
-  // With rho_a = 0 or g = 0 the loaded model is the gravity-free one: same tip, same J.
+  // With rho_a = 0 or g = 0 the simulator's wire is the weightless rod: bit for bit the same tip
+  // and J as rod::forward without load (one model).
   Wire w = preset("nitinol-2mm-820");
   const Vec6 a = denormalise(w, vec6(0.3, 1.5, -2.0, 1.0, -3.0, 2.5));
-  const RodResult r0 = integrate_rod(w, Vec3::Zero(), a);
   Wire massless = w;
   massless.rho_a = 0.0;
-  const RodResult r1 = integrate_rod(massless, Vec3(0, 0, -9.81), a);
-  EXPECT_TRUE(r0.tip.isApprox(r1.tip, 1e-15));
-  EXPECT_TRUE(r0.jacobian.isApprox(r1.jacobian, 1e-15));
+  const rod::ForwardResult r0 = model(w, Vec3::Zero(), a);
+  const rod::ForwardResult r1 = model(massless, Vec3(0, 0, -9.81), a);
+  rod::ForwardOptions plain;
+  plain.points = 2;
+  plain.self_intersection = false;
+  const rod::ForwardResult r2 = rod::forward(w.params(), a, plain);
+  EXPECT_EQ(r0.tip.matrix(), r2.tip.matrix());
+  EXPECT_EQ(r1.jacobian, r2.jacobian);
+  EXPECT_EQ(r0.stable, r2.stable);
 }
-
-#if FTWIRE_SIM_TEST_HAVE_ROD
-TEST(Equilibrium, GravityFreeEqualsCommonRod) {
-  // common/rod's forward model and ours at zero gravity agree to integration accuracy (both
-  // converge to the same ODE solution): tip pose, J(L), centreline and stability verdict.
-  const Wire w = preset("nitinol-2mm-820");
-  rod::WireParams p;
-  p.c = w.c;
-  p.L = w.L;
-  p.radius = w.radius;
-  for (const Vec6& ah : {vec6(0.3, 1.5, -2.0, 1.0, -3.0, 2.5), vec6(-0.2, 3.0, 0.5, -5.0, 1.0, -2.0)}) {
-    const Vec6 a = denormalise(w, ah);
-    rod::ForwardOptions ro;
-    ro.points = 21;
-    ro.steps = 2000;
-    ro.self_intersection = false;
-    const rod::ForwardResult ref = rod::forward(p, a, ro);
-    ASSERT_TRUE(ref.ok) << ref.error;
-    const RodResult mine = integrate_rod(w, Vec3::Zero(), a, RodOptions{.steps = 2000, .points = 21});
-    ASSERT_TRUE(mine.ok);
-    EXPECT_LT(pose_residual(w, ref.tip, mine.tip), 1e-9);
-    Mat6 C = Mat6::Identity();
-    C.diagonal().head<3>().setConstant(w.c(1) / w.L);
-    C.diagonal().tail<3>().setConstant(w.c(1) / (w.L * w.L));
-    Mat6 S = Mat6::Identity();
-    S.diagonal().tail<3>().setConstant(1.0 / w.L);
-    EXPECT_LT((S * (ref.jacobian - mine.jacobian) * C).norm(), 1e-8 * (S * ref.jacobian * C).norm());
-    ASSERT_EQ(ref.points.size(), mine.points.size());
-    for (std::size_t i = 0; i < ref.points.size(); ++i)
-      EXPECT_LT((ref.points[i] - mine.points[i]).norm(), 1e-9 * w.L);
-    EXPECT_EQ(ref.stable, mine.stability.stable);
-  }
-}
-#endif
 
 }  // namespace
 }  // namespace ftwire::sim

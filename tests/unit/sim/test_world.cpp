@@ -66,8 +66,8 @@ TEST(World, CommandStepOutputsAndRates) {
   // The wire follows the arm: true b equals the arm's pose, and solves the rod model.
   EXPECT_TRUE(w.ground_truth().b.isApprox(w.arm_state().b, 1e-12));
   EXPECT_TRUE(w.ground_truth().b.isApprox(r.goal, 1e-12));
-  const RodResult rr =
-      integrate_rod(c.wire, w.gravity_base(), w.ground_truth().a, RodOptions{.steps = c.rod_steps});
+  const rod::ForwardResult rr =
+      rod::forward(c.wire.params(), w.ground_truth().a, c.wire.model_options(w.gravity_base(), c.rod_steps));
   EXPECT_LT(pose_residual(c.wire, w.ground_truth().b, rr.tip), 1e-9);
   // Each frame has ≤ 11 markers, all within a few mm of the true shape (world frame).
   for (const auto& f : frames) EXPECT_LE(f.points.size(), 11u);
@@ -113,8 +113,10 @@ TEST(World, TwistingTheGripperEmitsASnapEvent) {
     t.linear() = t.linear() * Eigen::AngleAxisd(1.5, Vec3::UnitX()).toRotationMatrix();
     ASSERT_TRUE(w.command(t).accepted);
     for (int i = 0; i < 200 && w.arm_state().moving; ++i) w.step(0.01);
-    for (const auto& e : w.take_events())
+    for (const auto& e : w.take_events()) {
       if (e.type == EventType::kSnap) snaps.push_back(e);
+      EXPECT_NE(e.type, EventType::kSolverFailure) << e.message;
+    }
   }
   ASSERT_FALSE(snaps.empty());
   EXPECT_GT(distance(c.wire, snaps[0].a_before, snaps[0].a_after), 1.0);

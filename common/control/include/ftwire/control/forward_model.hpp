@@ -1,7 +1,7 @@
 #pragma once
 /// @file The controller's forward model: b = Γ_η(a), its Jacobian J_η(a) and stability, either
-/// the weightless Kirchhoff rod (rod::forward, DESIGN.md §3) or, for a heavy wire whose line
-/// density is known, the gravity-loaded rod (sim::integrate_rod, the simulator's own wire).
+/// the Kirchhoff rod (rod::forward, DESIGN.md §3), weightless or, for a heavy wire whose line
+/// density is known, under its own weight (ForwardOptions::load).
 ///
 /// Why: the measured base wrench ã of a heavy wire includes its weight. The weightless J(ã) then
 /// maps a step in A to the wrong gripper twist (for the 3 mm Nitinol wire, 0.82 m, the weight is
@@ -21,19 +21,19 @@ struct ModelPoint {
   std::string error;             ///< one line when !ok
   Pose tip = Pose::Identity();   ///< Γ(a): second gripper's wire frame in the base wire frame, m
   Mat6 jacobian = Mat6::Zero();  ///< J(a): δb (ω rad, v m, body twist at b) per δa (N·m, N)
-  bool singular = false;         ///< a in the weightless model's singular set (never when loaded)
+  bool singular = false;         ///< a in the model's singular set (rod::is_singular)
   bool stable = false;           ///< no conjugate point on (0, L] (only if asked)
   double conjugate_t = 0.0;      ///< first conjugate point, m (0 if none or not asked)
 };
 
 /// Γ and, if `jacobian`, J at a; the stability test if `stability` (implies the Jacobian).
-/// Weightless when `load` is inactive (ρA = 0 or g = 0), else the loaded rod with the RK4 step
-/// rule of common/rod. Never throws: bad input gives ok = false.
+/// Weightless when `load` is inactive (ρA = 0 or g = 0), else the rod under its weight
+/// ρA·g_base. Never throws: bad input gives ok = false.
 ModelPoint evaluate_model(const rod::WireParams& p, const Loading& load, const Vec6& a, bool jacobian,
                           bool stability);
 
-/// The model's equilibrium at gripper pose b (base wire frame) near `seed` (N·m, N): rod::shoot,
-/// or sim::solve_equilibrium when loaded. Nothing if it does not converge; `error` says why.
+/// The model's equilibrium at gripper pose b (base wire frame) near `seed` (N·m, N): rod::shoot
+/// with the same load. Nothing if it does not converge; `error` says why.
 std::optional<Vec6> model_equilibrium(const rod::WireParams& p, const Loading& load, const Pose& b,
                                       const Vec6& seed, std::string* error);
 

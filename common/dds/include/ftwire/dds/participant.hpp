@@ -33,7 +33,12 @@ struct SecurityConfig {
 struct ParticipantConfig {
   int domain_id = 0;            ///< 0..232
   std::string name = "ftwire";  ///< participant name, shown by discovery tools
-  std::string profiles_file;    ///< optional Fast DDS XML profiles file
+  /// Optional Fast DDS XML profiles file (deploy/dds/*.xml). Its participant profile marked
+  /// is_default_profile="true" gives the transports, interface whitelist and discovery settings,
+  /// loaded after the file FASTRTPS_DEFAULT_PROFILES_FILE names (which applies the same way, also
+  /// without this key). Profiles are process-wide in Fast DDS: once loaded they stay the default
+  /// of every later participant of the process.
+  std::string profiles_file;
   /// Optional discovery server "host:port[;host:port]" (same syntax as ROS_DISCOVERY_SERVER),
   /// for networks without multicast.
   std::string discovery_server;
@@ -45,7 +50,9 @@ struct ParticipantConfig {
 
 class Participant {
  public:
-  /// Creates the participant; on failure returns nullptr and a one-line reason in *error.
+  /// Creates the participant; on failure returns nullptr and a one-line reason in *error (also
+  /// when a profiles file, from the configuration or FASTRTPS_DEFAULT_PROFILES_FILE, is missing,
+  /// does not parse or clashes with one loaded before).
   static std::shared_ptr<Participant> create(const ParticipantConfig& config, std::string* error);
   ~Participant();
   Participant(const Participant&) = delete;

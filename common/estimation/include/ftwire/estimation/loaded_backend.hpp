@@ -1,13 +1,12 @@
 #pragma once
-/// @file The loaded backend: the gravity-loaded Kirchhoff rod of the simulator
-/// (sim::integrate_rod, sim/loaded_rod.hpp; model name "kirchhoff-loaded"). The wire's own weight
-/// w = ρA·g acts along it, so the shape for a base wrench a depends on the direction of gravity in
-/// the base wire frame, which follows the base gripper's orientation: set_gravity_base() before
-/// each estimate when the base turns. ρA = 0 or g = 0 is the gravity-free model of
-/// AnalyticBackend (same equations, a different fixed-step RK4: the two agree to integration
-/// error, see tests/unit/estimation).
+/// @file The loaded backend: the Kirchhoff rod under its own weight (rod::forward with
+/// ForwardOptions::load = ρA·g; model name "kirchhoff-loaded"). The weight w = ρA·g acts along
+/// the wire, so the shape for a base wrench a depends on the direction of gravity in the base
+/// wire frame, which follows the base gripper's orientation: set_gravity_base() before each
+/// estimate when the base turns. ρA = 0 or g = 0 is exactly the gravity-free model (the same
+/// rod::forward, sixth-order step).
 #include "ftwire/estimation/shape_backend.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/rod/forward.hpp"
 
 namespace ftwire::estimation {
 
@@ -24,15 +23,15 @@ class LoadedBackend final : public ShapeBackend {
   /// rod::is_singular(a) when the weight is zero (a straight wire), false otherwise.
   ShapeEstimate estimate(const Vec6& a) override;
 
-  /// Replaces g in the base wire frame (m/s²), e.g. sim::gravity_in_base(base_in_world, g_world).
+  /// Replaces g in the base wire frame (m/s²), e.g. rod::gravity_in_base(base_in_world, g_world).
   /// Returns a one-line error and keeps the previous value if `g` is not finite.
   [[nodiscard]] std::optional<std::string> set_gravity_base(const Vec3& g);
   [[nodiscard]] const Vec3& gravity_base() const { return gravity_base_; }
   [[nodiscard]] double line_density() const { return rho_a_; }
 
-  /// The sim::RodOptions used for wrench a (steps: options.steps, or 0 = the larger of the
-  /// simulator's 200 and rod::default_steps_rk4(p, a)).
-  [[nodiscard]] sim::RodOptions rod_options(const Vec6& a) const;
+  /// The rod::forward options used (sixth-order step, options.steps or the model's rule, the
+  /// weight ρA·g_base as the load).
+  [[nodiscard]] rod::ForwardOptions forward_options() const;
 
  private:
   rod::WireParams params_;

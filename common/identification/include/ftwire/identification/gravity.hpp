@@ -29,9 +29,10 @@ struct GravityModel {
   /// Gravity in the base wire frame, m/s², for samples that do not carry their own
   /// (Sample::gravity_base). Default: base wire frame level with the world, z up.
   geometry::Vec3 gravity_base{0.0, 0.0, -kStandardGravity};
-  /// Fixed RK4 step count of the loaded model per evaluation (fixed so the cost is smooth in η;
-  /// 50 halves the cost of 100 with the same estimates on the four Nitinol presets, README).
-  int steps = 50;
+  /// Fixed step count of the loaded model (sixth-order step, rod/integrator.hpp) per evaluation,
+  /// fixed so the cost is smooth in η. 24 sixth-order steps cost about what 50 RK4 steps did and
+  /// are more accurate (error ∝ h⁶ against h⁴).
+  int steps = 24;
 
   /// Error message for the first invalid field, nothing if valid (checked only when enabled).
   [[nodiscard]] std::optional<std::string> validate() const;

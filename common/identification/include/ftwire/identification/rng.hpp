@@ -2,14 +2,14 @@
 /// @file Deterministic pseudo-random numbers for the swarm: xoshiro256** seeded by splitmix64.
 ///
 /// Why not <random>: std::uniform_real_distribution is implementation-defined, so the same seed
-/// could give different swarms on another standard library. The generator is common/sim's
-/// sim::Xoshiro256 (the project's one implementation); this class adds a normal deviate that
+/// could give different swarms on another standard library. The generator is common/random's
+/// random::Xoshiro256 (the project's one implementation); this class adds a normal deviate that
 /// keeps no cached value, so the whole state is the 4 words of `state()`, saved with the
 /// estimator so a restarted service continues the exact same sequence.
 #include <array>
 #include <cstdint>
 
-#include "ftwire/sim/rng.hpp"
+#include "ftwire/random/xoshiro.hpp"
 
 namespace ftwire::identification {
 
@@ -29,7 +29,7 @@ class Rng {
   void set_state(const std::array<std::uint64_t, 4>& s) { g_.set_state(s); }
 
  private:
-  sim::Xoshiro256 g_;
+  random::Xoshiro256 g_;
 };
 
 }  // namespace ftwire::identification

@@ -6,7 +6,7 @@
 /// their normalised coordinates, rod/metric.hpp), and with gravity (start and goal become the
 /// heavy wire's equilibria at the same gripper poses). Frames and units as in DESIGN.md §3:
 /// wrenches (N·m, N) and poses (m) in the base wire frame, gravity in m/s².
-/// Defined only with FTWIRE_PLANNING_HAS_SIM.
+/// Defined only when ftwire::rod is built.
 #include <optional>
 #include <string>
 
@@ -19,7 +19,8 @@ namespace ftwire::planning {
 [[nodiscard]] Problem rescaled_problem(const Problem& problem, const rod::WireParams& wire);
 
 /// Start and goal gripper poses b_s, b_g of the weightless problem and the heavy wire's stable
-/// equilibria there (gravity homotopy from the weightless solution, so the same branch).
+/// equilibria there (load continuation from the weightless solution, rod::continue_load, so the
+/// same branch).
 struct HeavyProblem {
   bool ok = false;
   std::string error;                ///< why not (unstable or no equilibrium at b_s or b_g)

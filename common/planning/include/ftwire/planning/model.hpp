@@ -57,14 +57,14 @@ class WireModel {
 /// `points` centreline points). Defined only when ftwire::rod is built (FTWIRE_PLANNING_HAS_ROD).
 std::shared_ptr<WireModel> make_rod_model(const rod::WireParams& params, int points = 50);
 
-/// The gravity-loaded model (ftwire::sim::integrate_rod, the simulator's own wire): the shape and
-/// tip b of a heavy wire whose base wrench is a. `line_density_kg_m`: ρA (kg/m);
+/// The gravity-loaded model (ftwire::rod::forward with the weight ρA·g as the distributed load):
+/// the shape and tip b of a heavy wire whose base wrench is a. `line_density_kg_m`: ρA (kg/m);
 /// `gravity_base`: g in the base wire frame (m/s²) — fixed, i.e. the base gripper's orientation
-/// must not change during the plan. Stability from the loaded rod's Jacobian test; nothing is
-/// singular (gravity breaks the straight singular set); self-intersection as make_rod_model; the
+/// must not change during the plan. The same stability and self-intersection tests as
+/// make_rod_model (one model, rod/forward.hpp); only an axial load keeps the singular set; the
 /// shape fit is the weightless one. ρA = 0 or g = 0 gives make_rod_model exactly. Use it where a
 /// heavy wire sags by more than the collision margin (2 mm Nitinol, 0.82 m: ≈ 25 mm). Throws
-/// std::invalid_argument on bad parameters. Defined only with FTWIRE_PLANNING_HAS_SIM.
+/// std::invalid_argument on bad parameters. Defined only when ftwire::rod is built.
 std::shared_ptr<WireModel> make_loaded_rod_model(const rod::WireParams& params, double line_density_kg_m,
                                                  const Vec3& gravity_base, int points = 50);
 

@@ -33,6 +33,7 @@ struct RodState {
   Vec6 mu = Vec6::Zero();     ///< μ(t) body-frame wrench (N·m, N)
   Mat6 M = Mat6::Identity();  ///< ∂μ(t)/∂a
   Mat6 J = Mat6::Zero();      ///< J(t): body twist of q(t) per δa (rad, m per N·m or N)
+  double energy = 0.0;        ///< ∫₀ᵗ (½ τ·Kτ − w·p) ds, J (ode.hpp)
 
   /// Initial state q = I, μ = a, M = I, J = 0.
   static RodState initial(const Vec6& a) {
@@ -59,6 +60,7 @@ struct LieState {
   Vec3 p = Vec3::Zero();
   Vec6 mu = Vec6::Zero();
   VarBlock X = initial_block();
+  double energy = 0.0;  ///< ∫₀ᵗ (½ τ·Kτ − w·p) ds, J
   /// μ' and μ'' at t, cached by the sixth-order step for the next step (first same as last);
   /// valid only while `derivatives` is true (cleared by anything that changes μ elsewhere).
   Vec6 dmu = Vec6::Zero();
@@ -84,6 +86,7 @@ struct LieState {
     s.mu = r.mu;
     s.X.leftCols<6>() = r.M.transpose();
     s.X.rightCols<6>() = r.J.transpose();
+    s.energy = r.energy;
     return s;
   }
   [[nodiscard]] Mat6 M() const { return X.leftCols<6>().transpose(); }
@@ -96,6 +99,7 @@ struct LieState {
     r.mu = mu;
     r.M = M();
     r.J = J();
+    r.energy = energy;
     return r;
   }
   Pose pose() const {
@@ -127,48 +131,9 @@ inline void apply_increment(const Vec3& w, const Vec3& v, Mat3& R, Vec3& p) {
 
 /// dX of the transposed variational block (see file comment): rows of M' = F M and
 /// J' = G M + H J, F = [[τ̂K − û, −ê1], [f̂K, −û]], G = [[K, 0], [0, 0]], H = [[−û, 0], [−ê1, −û]].
-inline void variational_dot_t(const RodCoefficients& rc, const Vec6& mu, const VarBlock& X, VarBlock& dX) {
-  const double k0 = rc.k(0);
-  const double k1 = rc.k(1);
-  const double k2 = rc.k(2);
-  const double t0 = mu(0);
-  const double t1 = mu(1);
-  const double t2 = mu(2);
-  const double f0 = mu(3);
-  const double f1 = mu(4);
-  const double f2 = mu(5);
-  const double u0 = k0 * t0 + rc.u_rest(0);
-  const double u1 = k1 * t1 + rc.u_rest(1);
-  const double u2 = k2 * t2 + rc.u_rest(2);
-  const auto m0 = X.col(0);
-  const auto m1 = X.col(1);
-  const auto m2 = X.col(2);
-  const auto m3 = X.col(3);
-  const auto m4 = X.col(4);
-  const auto m5 = X.col(5);
-  const auto j0 = X.col(6);
-  const auto j1 = X.col(7);
-  const auto j2 = X.col(8);
-  const auto j3 = X.col(9);
-  const auto j4 = X.col(10);
-  const auto j5 = X.col(11);
-  // (τ̂K − û) rows: row0 = (0, −t2 k1 + u2, t1 k2 − u1), row1 = (t2 k0 − u2, 0, −t0 k2 + u0),
-  // row2 = (−t1 k0 + u1, t0 k1 − u0, 0).
-  dX.col(0) = (u2 - t2 * k1) * m1 + (t1 * k2 - u1) * m2;
-  dX.col(1) = (t2 * k0 - u2) * m0 + (u0 - t0 * k2) * m2 + m5;
-  dX.col(2) = (u1 - t1 * k0) * m0 + (t0 * k1 - u0) * m1 - m4;
-  // f̂K rows and −û f.
-  dX.col(3) = (-f2 * k1) * m1 + (f1 * k2) * m2 + u2 * m4 - u1 * m5;
-  dX.col(4) = (f2 * k0) * m0 + (-f0 * k2) * m2 + u0 * m5 - u2 * m3;
-  dX.col(5) = (-f1 * k0) * m0 + (f0 * k1) * m1 + u1 * m3 - u0 * m4;
-  // J rows: K M_τ − û J_ω ; −ê1 J_ω − û J_v.
-  dX.col(6) = k0 * m0 + u2 * j1 - u1 * j2;
-  dX.col(7) = k1 * m1 + u0 * j2 - u2 * j0;
-  dX.col(8) = k2 * m2 + u1 * j0 - u0 * j1;
-  dX.col(9) = u2 * j4 - u1 * j5;
-  dX.col(10) = u0 * j5 - u2 * j3 + j2;
-  dX.col(11) = u1 * j3 - u0 * j4 - j1;
-}
+/// Defined once in integrator.cpp (not inline): every caller (the weightless and the loaded
+/// steps, in different translation units) then runs the same well-optimised copy.
+void variational_dot_t(const RodCoefficients& rc, const Vec6& mu, const VarBlock& X, VarBlock& dX);
 
 /// The (μ, q) part of one step, given the four RK4 stage wrenches; advances q and μ.
 inline void lie_rk4_frame_update(const RodCoefficients& rc, double h, const Vec6& mu1, const Vec6& mu2,
@@ -215,6 +180,9 @@ inline void lie_rk4_step_fast(const RodCoefficients& rc, double h, LieState& s, 
     acc += d;
     s.X += (h / 6.0) * acc;
   }
+  s.energy +=
+      (h / 6.0) * (energy_density(rc, mu1) + 2.0 * (energy_density(rc, mu2) + energy_density(rc, mu3)) +
+                   energy_density(rc, mu4));
   lie_rk4_frame_update(rc, h, mu1, mu2, mu3, mu4, k1 + 2.0 * (k2 + k3) + k4, s.R, s.p, s.mu);
   s.t += h;
 }
@@ -285,6 +253,35 @@ inline void magnus6_frame_update(double h, const Vec3& ua, const Vec3& ub, const
   apply_increment(w, v, R, p);
 }
 
+/// The variational block's part of one sixth-order step (Butcher's seven-stage tableau, the
+/// one shared by the weightless and the loaded step): X += h Σ b_i dX_i with the stage
+/// derivatives `dot(i, X_i, dX_i)` (i = 0..6, X_i = X + h Σ_j a_ij dX_j).
+template <class Dot>
+inline void rk6_variational_step(double h, VarBlock& X, const Dot& dot) {
+  VarBlock d1;
+  VarBlock d2;
+  VarBlock d3;
+  VarBlock d4;
+  VarBlock d5;
+  VarBlock d6;
+  VarBlock d7;
+  VarBlock xs;
+  dot(0, X, d1);
+  xs = X + (h / 3.0) * d1;
+  dot(1, xs, d2);
+  xs = X + (2.0 * h / 3.0) * d2;
+  dot(2, xs, d3);
+  xs = X + (h / 12.0) * (d1 - d3) + (h / 3.0) * d2;
+  dot(3, xs, d4);
+  xs = X + (h / 16.0) * (18.0 * d2 - d1 - 3.0 * d3 - 6.0 * d4);
+  dot(4, xs, d5);
+  xs = X + (h / 8.0) * (9.0 * d2 - 3.0 * d3 - 6.0 * d4 + 4.0 * d5);
+  dot(5, xs, d6);
+  xs = X + (h / 44.0) * (9.0 * d1 - 36.0 * d2 + 63.0 * d3 + 72.0 * d4 - 64.0 * d6);
+  dot(6, xs, d7);
+  X += (h / 120.0) * (11.0 * (d1 + d7) + 81.0 * (d3 + d4) - 32.0 * (d5 + d6));
+}
+
 /// One step of length h (m) of the sixth-order path: (μ, M, J) by Butcher's seven-stage
 /// sixth-order Runge–Kutta method; q by the sixth-order Magnus step on the curvature at the
 /// Gauss nodes, taken from the quintic Hermite interpolant of μ (μ, μ', μ'' at both ends, error
@@ -313,29 +310,9 @@ inline void lie_rk6_step_fast(const RodCoefficients& rc, double h, LieState& s, 
   const Vec6 mu1 =
       mu0 + h * ((11.0 / 120.0) * (k1 + k7) + (27.0 / 40.0) * (k3 + k4) - (4.0 / 15.0) * (k5 + k6));
   if (variational) {
-    VarBlock d1;
-    VarBlock d2;
-    VarBlock d3;
-    VarBlock d4;
-    VarBlock d5;
-    VarBlock d6;
-    VarBlock d7;
-    VarBlock xs;
-    const VarBlock& X = s.X;
-    variational_dot_t(rc, mu0, X, d1);
-    xs = X + (h / 3.0) * d1;
-    variational_dot_t(rc, m2, xs, d2);
-    xs = X + (2.0 * h / 3.0) * d2;
-    variational_dot_t(rc, m3, xs, d3);
-    xs = X + (h / 12.0) * (d1 - d3) + (h / 3.0) * d2;
-    variational_dot_t(rc, m4, xs, d4);
-    xs = X + (h / 16.0) * (18.0 * d2 - d1 - 3.0 * d3 - 6.0 * d4);
-    variational_dot_t(rc, m5, xs, d5);
-    xs = X + (h / 8.0) * (9.0 * d2 - 3.0 * d3 - 6.0 * d4 + 4.0 * d5);
-    variational_dot_t(rc, m6, xs, d6);
-    xs = X + (h / 44.0) * (9.0 * d1 - 36.0 * d2 + 63.0 * d3 + 72.0 * d4 - 64.0 * d6);
-    variational_dot_t(rc, m7, xs, d7);
-    s.X += (h / 120.0) * (11.0 * (d1 + d7) + 81.0 * (d3 + d4) - 32.0 * (d5 + d6));
+    const Vec6* stage[7] = {&mu0, &m2, &m3, &m4, &m5, &m6, &m7};
+    rk6_variational_step(
+        h, s.X, [&](int i, const VarBlock& x, VarBlock& d) { variational_dot_t(rc, *stage[i], x, d); });
   }
   // τ at the Gauss nodes from the quintic Hermite interpolant (only the torque block is needed).
   const Vec6 k_end = mu_dot(rc, mu1);
@@ -348,16 +325,32 @@ inline void lie_rk6_step_fast(const RodCoefficients& rc, double h, LieState& s, 
     return g.b[0] * mu0.head<3>() + (g.b[1] * h) * k1.head<3>() + (g.b[2] * hh) * dd0.head<3>() +
            g.b[3] * mu1.head<3>() + (g.b[4] * h) * k_end.head<3>() + (g.b[5] * hh) * dd1.head<3>();
   };
-  const Vec3 ua = rc.k.cwiseProduct(tau_at(ga)) + rc.u_rest;
-  const Vec3 ub = rc.k.cwiseProduct(tau_at(gb)) + rc.u_rest;
-  const Vec3 uc = rc.k.cwiseProduct(tau_at(gc)) + rc.u_rest;
-  magnus6_frame_update(h, ua, ub, uc, s.R, s.p);
+  const Vec3 ta = tau_at(ga);
+  const Vec3 tb = tau_at(gb);
+  const Vec3 tc = tau_at(gc);
+  const Vec3 ka = rc.k.cwiseProduct(ta);
+  const Vec3 kb = rc.k.cwiseProduct(tb);
+  const Vec3 kc = rc.k.cwiseProduct(tc);
+  // Elastic energy by three-point Gauss–Legendre quadrature on the same nodes (sixth order).
+  s.energy += (h / 36.0) * (5.0 * (ta.dot(ka) + tc.dot(kc)) + 8.0 * tb.dot(kb));
+  magnus6_frame_update(h, ka + rc.u_rest, kb + rc.u_rest, kc + rc.u_rest, s.R, s.p);
   s.mu = mu1;
   s.dmu = k_end;
   s.ddmu = dd1;
   s.derivatives = true;
   s.t += h;
 }
+
+// ------------------------------------------------------------------ loaded sixth-order path
+/// One step of length h (m) of the loaded rod (distributed load rc.w ≠ 0, ode.hpp): the same
+/// seven-stage sixth-order Butcher tableau as lie_rk6_step_fast, applied to (μ, X, p, E) and, by
+/// Runge–Kutta–Munthe-Kaas, to the frame: R = R(t)·exp(θ̂) with θ' = dexp⁻¹_θ(u), θ(t) = 0, so
+/// every stage has an exact rotation for its body-frame load w_b = Rᵀ w and R stays orthonormal
+/// to round-off. Sixth order for the whole state (convergence test). With w = 0 the (μ, X)
+/// stages are those of lie_rk6_step_fast exactly; forward() uses that cheaper step then.
+/// Defined in loaded_step.cpp: its own translation unit, so that the weightless inner loop's
+/// inlining in forward.cpp is not crowded out.
+void lie_rk6_step_loaded(const RodCoefficients& rc, double h, LieState& s, bool variational);
 
 /// One step of length h (m). With variational = false M and J are left untouched.
 inline void lie_rk4_step(const RodCoefficients& rc, double h, RodState& s, bool variational) {
@@ -376,6 +369,9 @@ inline void lie_rk4_step(const RodCoefficients& rc, double h, RodState& s, bool 
   const Vec6 k3 = mu_dot(rc, mu3);
   const Vec6 mu4 = mu1 + h * k3;
   const Vec6 k4 = mu_dot(rc, mu4);
+  s.energy +=
+      (h / 6.0) * (energy_density(rc, mu1) + 2.0 * (energy_density(rc, mu2) + energy_density(rc, mu3)) +
+                   energy_density(rc, mu4));
   lie_rk4_frame_update(rc, h, mu1, mu2, mu3, mu4, k1 + 2.0 * (k2 + k3) + k4, s.R, s.p, s.mu);
   s.t += h;
 }

@@ -16,9 +16,12 @@
 /// λ, see default_steps()). Sign changes on the integration grid are refined by regula falsi
 /// (Illinois) on a re-integrated partial step to ~1e-13 L. A sign test cannot see a double root,
 /// so at every interior local minimum of the Hadamard ratio |det Ĵ| / Π‖Ĵ columns‖ that dips
-/// below 1e-3 of its running maximum, σ_min/σ_max of Ĵ(t) is minimised (golden section) over
-/// the two grid steps around it; a minimum below kDoubleRootTolerance × its value at the bracket
-/// ends is reported as a (double) conjugate point. Near the singular set Ĵ is nearly singular
+/// below 1e-3 of its running maximum, and at every interior local minimum of |det Ĵ| itself
+/// below 1e-3 of its running maximum (a symmetric column buckling in two planes at once has
+/// columns of Ĵ vanishing with det Ĵ, so its Hadamard ratio does not dip; found by the energy
+/// Hessian oracle, tests/unit/rod/stability_oracle_test.cpp), σ_min/σ_max of Ĵ(t) is minimised (golden
+/// section) over the two grid steps around it; a minimum below kDoubleRootTolerance × its value at the
+/// bracket ends is reported as a (double) conjugate point. Near the singular set Ĵ is nearly singular
 /// everywhere, which is why both thresholds are relative.
 #include "ftwire/rod/wire_params.hpp"
 
@@ -30,8 +33,10 @@ inline constexpr double kDoubleRootTolerance = 1e-4;
 /// Dimensionless Jacobian Ĵ = S_b J S_a⁻¹.
 Mat6 dimensionless_jacobian(const WireParams& p, const Mat6& J);
 
-/// Dimensionless load scale λ = max(1, |τ̃|, √|f̃|) of a base wrench a.
-double load_scale(const WireParams& p, const Vec6& a);
+/// Dimensionless load scale λ = max(1, |τ̃|, √|f̃|) of a base wrench a; with a distributed
+/// load w (N/m, base frame) the force along the wire is bounded by |f̃| + γ, γ = |w| L³/c2, so
+/// √(|f̃| + γ) enters instead of √|f̃|.
+double load_scale(const WireParams& p, const Vec6& a, const Vec3& load = Vec3::Zero());
 
 /// First-steps rule: samples with t̃ < stability_skip(λ) are not used by the sign test.
 double stability_skip(double lambda);
@@ -40,15 +45,15 @@ double stability_skip(double lambda);
 /// a: max(32, ⌈6 λ'⌉), λ' = λ + |û|·L. Error ∝ (λ' h̃)⁶; on strongly bent and twisted shapes
 /// ≤ 5e-7·L in position and ≤ 2e-6 rad in rotation, equal to or below the kLieRk4 rule's
 /// error (README error table).
-int default_steps(const WireParams& p, const Vec6& a);
+int default_steps(const WireParams& p, const Vec6& a, const Vec3& load = Vec3::Zero());
 
 /// Default kLieRk6 step count when only the shape is asked for (no jacobian, no stability, no
 /// frames): max(24, ⌈4 λ'⌉); ≤ 5e-6·L in position on the same shapes (4 µm on a 0.82 m wire,
 /// far below marker noise and the wire's radius).
-int default_steps_shape(const WireParams& p, const Vec6& a);
+int default_steps_shape(const WireParams& p, const Vec6& a, const Vec3& load = Vec3::Zero());
 
 /// Step count of the fourth-order kLieRk4 path (and the output / sign-test grid of the CVODE
 /// reference): max(64, ⌈24 λ'⌉), ~1e-7·L on the same shapes.
-int default_steps_rk4(const WireParams& p, const Vec6& a);
+int default_steps_rk4(const WireParams& p, const Vec6& a, const Vec3& load = Vec3::Zero());
 
 }  // namespace ftwire::rod

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Gravity-aware model wrench for the calibration procedure: the base wrench a (N·m, N,
-/// base wire frame) whose GRAVITY-LOADED Kirchhoff rod (sim::integrate_rod, sim/loaded_rod.hpp)
+/// base wire frame) whose GRAVITY-LOADED Kirchhoff rod (rod::forward with the weight as load)
 /// best explains a marker set, i.e. a minimising
 ///     C(a) = Σ_k ‖p_k − x_k(a)‖²,
 /// p_k the markers (base wire frame, m), x_k(a) the closest point to p_k of the loaded centreline
@@ -10,9 +10,8 @@
 /// a wrench) seeds a Levenberg–Marquardt on â = (τ L / c2, f L² / c2) with a forward-difference
 /// Jacobian of the stacked residual p_k − x_k (6 parameters: 7 rod integrations per iteration).
 ///
-/// Header-only for the same reason as sim_recording.hpp: include it only from a target linking
-/// ftwire::sim and ftwire::rod (interface target ftwire::sensing_sim), so that ftwire::sensing
-/// itself depends on neither.
+/// Header-only: include it only from a target linking ftwire::rod (interface target
+/// ftwire::sensing_rod), so that ftwire::sensing itself does not depend on the rod model.
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -20,18 +19,19 @@
 #include <vector>
 
 #include "ftwire/rod/closest_point.hpp"
+#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/rod/shape_fit.hpp"
 #include "ftwire/rod/stability.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 
 namespace ftwire::sensing {
 
 struct LoadedFitOptions {
   bool ordered = false;           ///< markers given in order along the wire (base first)
   int points = 81;                ///< loaded-rod centreline nodes used for the closest points
-  int steps = 0;                  ///< RK4 steps; 0 = max(200, rod::default_steps_rk4(seed)), fixed per fit
+  int steps = 0;                  ///< model steps; 0 = rod::default_steps(seed, load), fixed per fit
   int max_iterations = 60;        ///< Levenberg–Marquardt iterations
   double fd_step_hat = 1e-6;      ///< forward-difference step in â (dimensionless)
   double step_tolerance = 1e-10;  ///< stop when ‖δâ‖ falls below this (dimensionless)
@@ -53,10 +53,9 @@ namespace detail {
 
 /// Stacked residuals p_k − x_k(a) (3 per marker, m) on the loaded polyline; false if the rod
 /// integration failed or is not finite.
-inline bool loaded_residuals(const sim::Wire& wire, const Vec3& g, const Vec6& a,
-                             const std::vector<Vec3>& markers, bool ordered, const sim::RodOptions& ro,
-                             Eigen::VectorXd& r) {
-  const sim::RodResult rr = sim::integrate_rod(wire, g, a, ro);
+inline bool loaded_residuals(const rod::WireParams& params, const Vec6& a, const std::vector<Vec3>& markers,
+                             bool ordered, const rod::ForwardOptions& ro, Eigen::VectorXd& r) {
+  const rod::ForwardResult rr = rod::forward(params, a, ro);
   if (!rr.ok || rr.points.size() < 2) return false;
   r.resize(static_cast<Eigen::Index>(3 * markers.size()));
   int first = 0;
@@ -96,17 +95,6 @@ inline LoadedFitResult fit_loaded_shape(const rod::WireParams& params, double rh
       return res;
     }
   }
-  sim::Wire wire;
-  wire.c = params.c;
-  wire.L = params.L;
-  wire.rho_a = rho_a;
-  wire.u_rest = params.u_rest;
-  wire.radius = (params.radius > 0.0 && params.radius < 0.1 * params.L) ? params.radius : 0.01 * params.L;
-  if (auto e = wire.validate()) {
-    res.error = "loaded fit: " + *e;
-    return res;
-  }
-
   // 1. Gravity-free seed.
   rod::FitOptions fo = opt.seed_fit;
   fo.ordered = opt.ordered;
@@ -115,16 +103,17 @@ inline LoadedFitResult fit_loaded_shape(const rod::WireParams& params, double rh
   Vec6 a0 = gf.ok ? gf.a : seed.value_or(Vec6::Zero());
   res.gravity_free_rms = gf.rms;
 
-  sim::RodOptions ro;
+  rod::ForwardOptions ro;
   ro.points = opt.points;
   ro.jacobian = false;
   ro.stability = false;
-  ro.steps = opt.steps > 0 ? opt.steps : std::max(200, rod::default_steps_rk4(params, a0));
+  ro.self_intersection = false;
+  ro.load = rod::weight(rho_a, gravity_base);
+  ro.steps = opt.steps > 0 ? opt.steps : rod::default_steps(params, a0, ro.load);
 
   // 2. Levenberg–Marquardt on â.
   auto residual = [&](const Vec6& a_hat, Eigen::VectorXd& r) {
-    return detail::loaded_residuals(wire, gravity_base, rod::denormalise(params, a_hat), markers, opt.ordered,
-                                    ro, r);
+    return detail::loaded_residuals(params, rod::denormalise(params, a_hat), markers, opt.ordered, ro, r);
   };
   Vec6 x = rod::normalise(params, a0);
   Eigen::VectorXd r;

@@ -8,6 +8,10 @@
 /// next published sample (kFlagGap, kFlagMalformed). If nothing arrives for stale_timeout the
 /// driver reports stale and re-sends the start request (UDP may have lost it) at that period.
 /// stop() sends the stop request and closes the socket.
+///
+/// WrenchSample::sequence is the RDT sequence extended to 64 bits: its low 32 bits are the RDT
+/// sequence, the high bits count the times it went back (a wrap of the 32-bit counter, a resync
+/// after a device restart, a restart of the driver), so the published sequence always increases.
 #include <functional>
 #include <string>
 
@@ -67,6 +71,9 @@ class NetFtDriver final : public FtDriver {
   SequenceTracker tracker_;
   DriverStats stats_;
   std::uint32_t pending_flags_ = 0;      ///< flags for the next published sample
+  std::uint64_t epoch_ = 0;              ///< high 32 bits of the published sequence
+  std::uint64_t last_published_ = 0;     ///< sequence of the last published sample
+  bool published_any_ = false;           ///< last_published_ is set
   std::int64_t last_rx_steady_ns_ = 0;   ///< steady time of the last accepted sample (or start)
   std::int64_t last_start_sent_ns_ = 0;  ///< steady time the start request was last sent
 };

@@ -25,6 +25,15 @@
 /// candidate is lower, the nearest stable one. The result is marked `snapped`
 /// and continuation goes on from there. If no stable solution exists the motion stops at the
 /// last stable point (ok = false, reason given).
+///
+/// ## Solver failures are not snaps
+/// A substep whose corrector did not converge even at the smallest substep is retried once with
+/// the full solver budget from the last equilibrium. If Newton still fails there and J(L) of the
+/// last equilibrium is well conditioned (σ_min of the dimensionless Ĵ(L) ≥ 1e-3), there must be a
+/// nearby solution the solver missed: the motion stops with ok = false and solver_failed = true
+/// (the world reports a solver failure, not a snap). Near a singular J(L) the branch folds (no
+/// nearby solution exists): that is a snap with reason "fold". A snap is a physical event, a
+/// failed solve the simulator's own.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -66,12 +75,13 @@ struct Snap {
   Pose b = Pose::Identity();  ///< tip pose at the snap
   Vec6 a_before = Vec6::Zero();
   Vec6 a_after = Vec6::Zero();
-  std::string reason;  ///< "fold", "stability lost" or "Newton failed"
+  std::string reason;  ///< "fold" or "stability lost"
   int candidates = 0;  ///< stable solutions found by the search
 };
 
 struct ContinuationResult {
-  bool ok = false;  ///< false: stopped early, see error
+  bool ok = false;             ///< false: stopped early, see error
+  bool solver_failed = false;  ///< stopped because the equilibrium solver failed (not physics)
   std::string error;
   double s = 0.0;             ///< parameter reached (1 when ok)
   Vec6 a = Vec6::Zero();      ///< equilibrium at the end

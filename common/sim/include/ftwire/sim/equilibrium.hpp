@@ -1,23 +1,19 @@
 #pragma once
-/// @file Equilibrium of the loaded wire for a held tip: the boundary value problem q(L; a) = b.
-///
-/// Unknown: the base wrench a (base wire frame). Residual r = log_se3(b⁻¹·q(L; a)) with the
-/// translation divided by L (scale-free, pose_residual()). Damped Newton in normalised
-/// coordinates â (wire.hpp): Ĵ δâ = −r̂ with Ĵ the loaded Jacobian J(L) scaled the same way;
-/// the step is capped at `max_step` (trust region in â) and backtracked (halving) until ‖r̂‖
-/// decreases; when J is near-singular or the line search fails, Levenberg–Marquardt damping λ
-/// is added (ĴᵀĴ + λI) and raised tenfold per failure.
+/// @file Equilibrium of the simulated wire (with its weight) for a held tip: the boundary value
+/// problem q(L; a) = b, solved by the one equilibrium solver of the rod model (rod::shoot,
+/// rod/shooting.hpp) with the wire's weight as the distributed load; and the simulator's cold
+/// start (multi-start and gravity homotopy through the continuation, continuation.hpp).
 #include <cstdint>
 #include <string>
 
-#include "ftwire/sim/loaded_rod.hpp"
+#include "ftwire/sim/wire.hpp"
 
 namespace ftwire::sim {
 
 struct SolveOptions {
   int max_iterations = 40;
   double tolerance = 1e-10;   ///< on pose_residual (rad-equivalent)
-  int steps = 200;            ///< RK4 steps of each forward integration
+  int steps = 0;              ///< integration steps of each forward model call, 0 = the model's rule
   double max_step = 2.0;      ///< trust region on ‖δâ‖ per Newton step (dimensionless)
   int max_evaluations = 120;  ///< budget of forward integrations (bounds the cost of a failure)
 };
@@ -28,11 +24,11 @@ struct Equilibrium {
   Vec6 a = Vec6::Zero();  ///< base wrench (base wire frame), N·m and N
   double residual = 0.0;  ///< final pose_residual
   int iterations = 0;
-  bool stable = false;  ///< loaded det J sign test (loaded_rod.hpp)
+  bool stable = false;  ///< the model's stability test (rod/stability.hpp) under the weight
   double energy = 0.0;  ///< elastic + gravity potential, J
 };
 
-/// Newton from `seed`; gravity_base = g in the base wire frame (m/s²).
+/// rod::shoot from `seed` for the wire under gravity_base = g in the base wire frame (m/s²).
 Equilibrium solve_equilibrium(const Wire& wire, const Vec3& gravity_base, const Pose& b, const Vec6& seed,
                               const SolveOptions& opt = {});
 

@@ -1,6 +1,6 @@
 #pragma once
-/// @file Deterministic random numbers for the simulator (and, through Xoshiro256, for every
-/// seeded component of the project: common/identification's swarm uses the same generator).
+/// @file Deterministic random numbers for the simulator, on the project's one generator
+/// (random::Xoshiro256, common/random, which identification's swarm uses too).
 ///
 /// xoshiro256** seeded through splitmix64, normal deviates by Box–Muller. Implemented here
 /// (not std::normal_distribution, whose output is library-specific) so a seed gives the same
@@ -8,25 +8,12 @@
 #include <array>
 #include <cstdint>
 
+#include "ftwire/random/xoshiro.hpp"
+
 namespace ftwire::sim {
 
-/// The raw generator: xoshiro256** (Blackman & Vigna 2018) with its 4-word state filled by
-/// splitmix64 from a 64-bit seed. Fully specified, so a state saved to a file continues the same
-/// sequence on any platform. The single implementation of the project's seeded generator.
-class Xoshiro256 {
- public:
-  explicit Xoshiro256(std::uint64_t seed = 1);
-  /// Next raw 64-bit value.
-  std::uint64_t next();
-  /// Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-  [[nodiscard]] const std::array<std::uint64_t, 4>& state() const { return s_; }
-  void set_state(const std::array<std::uint64_t, 4>& s) { s_ = s; }
-
- private:
-  std::array<std::uint64_t, 4> s_{};
-};
+/// The project's one generator (common/random).
+using random::Xoshiro256;
 
 class Rng {
  public:

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "ftwire/geometry/types.hpp"
+#include "ftwire/rod/forward.hpp"
+#include "ftwire/rod/load.hpp"
 
 namespace ftwire::sim {
 
@@ -18,7 +20,7 @@ using geometry::Vec3;
 using geometry::Vec6;
 
 /// Standard gravity, m/s².
-inline constexpr double kStandardGravity = 9.80665;
+inline constexpr double kStandardGravity = rod::kStandardGravity;
 
 /// A Kirchhoff rod with its own weight.
 struct Wire {
@@ -36,6 +38,15 @@ struct Wire {
 
   /// First error found ("wire: L must be > 0 and finite, got -1"), nothing if valid.
   [[nodiscard]] std::optional<std::string> validate() const;
+
+  /// The rod model's parameters (c, L, û, radius) of this wire.
+  [[nodiscard]] rod::WireParams params() const;
+  /// Its weight per unit length ρA·g (N/m) for g (m/s²) in the base wire frame.
+  [[nodiscard]] Vec3 weight(const Vec3& gravity_base) const { return rod::weight(rho_a, gravity_base); }
+  /// Options of the one rod model (rod::forward) for this wire under gravity g (m/s², base wire
+  /// frame): its weight as the load, J and stability on, 2 points, no self-intersection test;
+  /// `steps` 0 = the model's default rule.
+  [[nodiscard]] rod::ForwardOptions model_options(const Vec3& gravity_base, int steps = 0) const;
 };
 
 /// Mass per unit length ρA = ρ·π·d²/4, kg/m, for a solid round section of diameter d (m) and

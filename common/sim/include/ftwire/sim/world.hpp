@@ -70,7 +70,7 @@ struct WorldConfig {
   std::optional<Pose> initial_b;
   /// Optional initial base wrench (base wire frame); if given, b = q(L; a) and no solve is needed.
   std::optional<Vec6> initial_a;
-  int rod_steps = 200;    ///< RK4 steps of every rod integration
+  int rod_steps = 0;      ///< steps of every rod model integration, 0 = the model's rule (rod/stability.hpp)
   int truth_points = 41;  ///< shape points in the ground truth and for collision checks
   ContinuationOptions continuation{};
   FtSensorConfig sensor{};

@@ -9,6 +9,7 @@ inline constexpr int kDdsUnitRequest = 103;      ///< tests/unit/dds request/rep
 inline constexpr int kDdsUnitResend = 104;       ///< tests/unit/dds resent requests and RequestLog
 inline constexpr int kRoundTrip = 110;           ///< tests/integration/dds every-message round trip
 inline constexpr int kServiceBase = 111;         ///< tests/integration/dds service base process
+inline constexpr int kDdsProfiles = 112;         ///< tests/integration/dds_profiles (XML profiles)
 inline constexpr int kSim = 120;                 ///< tests/integration/sim
 inline constexpr int kSensing = 121;             ///< tests/integration/sensing
 inline constexpr int kShape = 122;               ///< tests/integration/shape

@@ -1,9 +1,9 @@
 #pragma once
 /// @file Recording of (sensed wrench, markers, ground truth) from the simulator in-process, for
 /// the calibration procedure (`ftwire calibrate --sim`), the shape-accuracy table and tests.
-/// Header-only (interface target ftwire::sensing_sim, defined when common/sim and common/rod
-/// exist): include it only from a target that links ftwire::sim and ftwire::rod, so that
-/// ftwire::sensing itself depends on neither (the CLI links every project library).
+/// Part of the simulator (it drives a sim::World) that feeds the robot-side sensing pipeline:
+/// header-only (interface target ftwire::sim_recording = ftwire::sim + ftwire::sensing), so
+/// neither library depends on the other.
 ///
 /// The arm walks through random stable configurations: from the current model wrench a, a step
 /// δâ (normalised, rod/metric.hpp: τ̂ = τL/c2, f̂ = fL²/c2) uniform in a ball of radius
@@ -30,11 +30,10 @@
 #include "ftwire/sensing/calibration_procedure.hpp"
 #include "ftwire/sensing/flags.hpp"
 #include "ftwire/sensing/pipeline.hpp"
-#include "ftwire/sim/loaded_rod.hpp"
 #include "ftwire/sim/rng.hpp"
 #include "ftwire/sim/world.hpp"
 
-namespace ftwire::sensing {
+namespace ftwire::sim {
 
 struct SimWalkOptions {
   double max_torque_hat = 3.0;  ///< box on |τ̂_i| (τ̂ = τ L / c2)
@@ -59,7 +58,7 @@ struct SimRecordOptions {
 /// One recorded configuration.
 struct SimRecord {
   /// raw: mean pipeline output at rest (wire frame, N·m, N); markers: base wire frame, m.
-  CalibrationRecord record;
+  sensing::CalibrationRecord record;
   Vec6 last = Vec6::Zero();         ///< the last single valid pipeline output at rest (wire frame)
   int valid = 0;                    ///< valid pipeline samples in the mean
   Vec6 truth_a = Vec6::Zero();      ///< true base wrench (equilibrium + contact), base wire frame
@@ -154,8 +153,9 @@ inline std::optional<std::pair<Vec6, Pose>> next_pose(const rod::WireParams& p, 
 /// Sensing pipeline matching the simulator's sensor mounting: frame from
 /// `sensor.wire_in_sensor`, gripper weight (mass, cog), tare bias = the sensor's bias (tared
 /// before grasping), no filter, spike test on, no calibration.
-inline PipelineConfig pipeline_config_for(const sim::FtSensorConfig& sensor, const Vec3& gravity_world) {
-  PipelineConfig c;
+inline sensing::PipelineConfig pipeline_config_for(const sim::FtSensorConfig& sensor,
+                                                   const Vec3& gravity_world) {
+  sensing::PipelineConfig c;
   const Pose sensor_in_wire = sensor.wire_in_sensor.inverse();
   c.frame.R_wire_sensor = sensor_in_wire.linear();
   c.frame.p_wire_sensor = sensor_in_wire.translation();
@@ -164,9 +164,9 @@ inline PipelineConfig pipeline_config_for(const sim::FtSensorConfig& sensor, con
   c.gravity.cog_m = sensor.gripper_cog;
   c.gravity.gravity_world = gravity_world;
   c.tare.bias = sensor.bias;
-  c.filter.type = FilterType::kNone;
+  c.filter.type = sensing::FilterType::kNone;
   c.filter.rate_hz = sensor.rate_hz;
-  c.calibration.source = CalibrationConfig::Source::kNone;
+  c.calibration.source = sensing::CalibrationConfig::Source::kNone;
   return c;
 }
 
@@ -174,7 +174,7 @@ inline PipelineConfig pipeline_config_for(const sim::FtSensorConfig& sensor, con
 /// the map a (true wire wrench, base wire frame) → pipeline output w (wire frame) with noise,
 /// drift and spikes off but cross-talk, non-linearity and bias kept (`gravity_wire`: g in the
 /// base wire frame). The ideal linear calibration at a0 is G = (∂h/∂a)⁻¹, o = a0 − G·h(a0).
-inline Vec6 sensed_without_noise(const sim::FtSensorConfig& sensor, const PipelineConfig& pipeline,
+inline Vec6 sensed_without_noise(const sim::FtSensorConfig& sensor, const sensing::PipelineConfig& pipeline,
                                  const Mat3& R_world_wire, const Vec3& gravity_wire, const Vec6& a) {
   sim::FtSensorConfig s = sensor;
   s.noise_std.setZero();
@@ -182,12 +182,12 @@ inline Vec6 sensed_without_noise(const sim::FtSensorConfig& sensor, const Pipeli
   s.spike_probability = 0.0;
   sim::FtSensor ft(s, 1);
   const sim::WrenchSample x = ft.sample(a, gravity_wire, 0);
-  PipelineConfig pc = pipeline;
+  sensing::PipelineConfig pc = pipeline;
   pc.faults.spike_enabled = false;
-  pc.filter.type = FilterType::kNone;
-  Pipeline p(pc);
+  pc.filter.type = sensing::FilterType::kNone;
+  sensing::Pipeline p(pc);
   p.set_base_orientation(R_world_wire);
-  WrenchSample w;
+  sensing::WrenchSample w;
   w.stamp_ns = 1;
   w.sequence = 1;
   w.wrench = x.wrench;
@@ -197,8 +197,8 @@ inline Vec6 sensed_without_noise(const sim::FtSensorConfig& sensor, const Pipeli
 /// Drives `world` through `options.samples` random stable configurations and records them,
 /// feeding every sensor sample through `pipeline` (orientation from the world's base pose).
 /// `model` is the gravity-free nominal model used to choose the poses.
-inline SimRecordResult record_sim(sim::World& world, Pipeline& pipeline, const rod::WireParams& model,
-                                  const SimRecordOptions& o) {
+inline SimRecordResult record_sim(sim::World& world, sensing::Pipeline& pipeline,
+                                  const rod::WireParams& model, const SimRecordOptions& o) {
   SimRecordResult res;
   if (o.samples < 1 || o.average < 1 || !(o.tick_s > 0.0) || !(o.settle_s >= 0.0) || !(o.max_move_s > 0.0)) {
     res.error = "sim recording: samples, average, tick_s, max_move_s must be > 0 and settle_s >= 0";
@@ -213,11 +213,11 @@ inline SimRecordResult record_sim(sim::World& world, Pipeline& pipeline, const r
   const Pose world_to_base = base_in_world.inverse();
   pipeline.set_base_orientation(base_in_world.linear());
   std::uint64_t seq = 0;
-  std::vector<ProcessedSample> out;
+  std::vector<sensing::ProcessedSample> out;
   auto step = [&]() {
     world.step(o.tick_s);
     for (const auto& s : world.take_wrench_samples()) {
-      WrenchSample w;
+      sensing::WrenchSample w;
       w.stamp_ns = s.stamp_ns;
       w.sequence = ++seq;
       w.wrench = s.wrench;
@@ -284,7 +284,7 @@ inline SimRecordResult record_sim(sim::World& world, Pipeline& pipeline, const r
     SimRecord r;
     Vec6 sum = Vec6::Zero();
     for (const auto& s : out) {
-      if (!is_valid(s.flags) || !s.wrench.allFinite()) continue;
+      if (!sensing::is_valid(s.flags) || !s.wrench.allFinite()) continue;
       sum += s.wrench;
       r.last = s.wrench;
       ++r.valid;
@@ -309,4 +309,4 @@ inline SimRecordResult record_sim(sim::World& world, Pipeline& pipeline, const r
   return res;
 }
 
-}  // namespace ftwire::sensing
+}  // namespace ftwire::sim
