@@ -93,9 +93,11 @@ std::string as_emitted(const std::string& s) {
 }
 
 /// Same node types, scalar texts (as emitted), sequence elements and map entries (in order); tags
-/// and styles are not compared. Below depth 32 (aliases can make cycles) the trees count as equal.
+/// and styles are not compared. Below depth 32 or after 20000 nodes (aliases can make the tree a
+/// cyclic graph) the trees count as equal.
+int nodes_left = 0;
 bool same_tree(const YAML::Node& a, const YAML::Node& b, int depth) {
-  if (depth > 32) return true;
+  if (depth > 32 || --nodes_left < 0) return true;
   if (a.Type() != b.Type()) return false;
   if (a.IsScalar()) return as_emitted(a.Scalar()) == b.Scalar();
   if (!a.IsSequence() && !a.IsMap()) return true;
@@ -155,6 +157,7 @@ void exercise(const Config& c, const YAML::Node& node, int depth) {
     const std::string text = c.to_yaml();
     try {
       const YAML::Node again = YAML::Load(text);
+      nodes_left = 20000;
       if (node.IsDefined() && node.IsMap())
         FTWIRE_FUZZ_CHECK(same_tree(node, again, 0), "to_yaml() does not load to the same values:\n" + text);
     } catch (const YAML::Exception& e) {

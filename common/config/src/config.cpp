@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
+#include <vector>
 
 namespace ftwire::config {
 namespace {
@@ -80,6 +82,30 @@ std::optional<std::string> text_problem(const std::string& text) {
   return std::nullopt;
 }
 
+/// Refuses a list or mapping used as a key anywhere in the tree (`[a, b]: 1`, `? {a: 1}`):
+/// settings are named by plain keys, and yaml-cpp does not write such keys back correctly.
+/// Iterative, each collection visited once (an alias can make the tree a cyclic graph).
+void check_keys(const YAML::Node& root, const std::string& file) {
+  std::vector<YAML::Node> todo{root};
+  std::set<std::size_t> seen;  // source positions of the collections already checked
+  while (!todo.empty()) {
+    const YAML::Node n = todo.back();
+    todo.pop_back();
+    if (!n.IsMap() && !n.IsSequence()) continue;
+    if (!seen.insert(static_cast<std::size_t>(n.Mark().pos)).second) continue;
+    for (const auto& kv : n) {
+      if (n.IsSequence()) {
+        todo.push_back(kv);
+        continue;
+      }
+      if (kv.first.IsMap() || kv.first.IsSequence())
+        throw file_error(file, "line " + std::to_string(kv.first.Mark().line + 1) +
+                                   ": a key must be a plain name, not a list or mapping");
+      todo.push_back(kv.second);
+    }
+  }
+}
+
 }  // namespace
 
 Config Config::load_file(const std::string& path) {
@@ -103,6 +129,7 @@ Config Config::from_string(const std::string& text, const std::string& name) {
   }
   if (n.IsNull()) n = YAML::Node(YAML::NodeType::Map);
   if (!n.IsMap()) throw file_error(name, "top level is not a mapping");
+  check_keys(n, name);
   return Config(n, name, "");
 }
 
@@ -170,10 +197,10 @@ std::string emit(const YAML::Node& node, bool quote_all) {
 std::string Config::to_yaml() const {
   // yaml-cpp writes some strings plain that do not read back as written (a key "--- x" reads as
   // a document marker): check, and quote every string then (numbers and booleans still convert).
-  const std::string plain = emit(node_, false);
+  std::string plain = emit(node_, false);
   try {
     if (emit(YAML::Load(plain), false) == plain) return plain;
-  } catch (const YAML::Exception&) {
+  } catch (const YAML::Exception&) {  // does not load at all: the quoted form below
   }
   return emit(node_, true);
 }

@@ -136,6 +136,7 @@ write("config", "empty", "")
 write("config", "not-a-map", "- 1\n- 2\n")
 write("config", "malformed", "dds: {domain_id: [1, 2\nftwire-sim: : :\n")
 write("config", "multi-doc", "dds: {domain_id: 1}\n---\ndds: {domain_id: 2}\n...\n")
+write("config", "cyclic-alias", "a: &x [*x, *x, {k: *x}]\nb: *x\n")  # an alias inside its own anchor
 
 # ---------------------------------------------------------------- rdt
 def record(seq, status=0, counts=(0, 0, 0, 0, 0, 0)):
