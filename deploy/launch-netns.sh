@@ -1,26 +1,30 @@
 #!/usr/bin/env bash
-# Multi-host planning on one machine: two network namespaces ("workstation" and "robot") joined
-# by a veth pair, ftwire-plan in the workstation, `ftwire plan` (the client) in the robot, DDS
-# over UDP only (deploy/dds/profiles-udp-only.xml: no shared memory, so nothing crosses outside
-# the veth link). Optionally a Fast DDS discovery server in the workstation namespace, for
-# networks without multicast. Everything is removed on exit (also on Ctrl-C or error).
+# Remote planning rehearsed on one machine: two network namespaces joined by a veth pair,
+# "robot" (10.77.0.2: the `ftwire plan` client, and the Fast DDS discovery server, as in the
+# docker-compose deployment) and "workstation" (10.77.0.1: ftwire-plan), DDS over UDP only
+# (deploy/dds/profiles-udp-only.xml: no shared memory, so nothing can cross outside the veth
+# link). Everything is removed on exit (also on Ctrl-C or error).
 #
 # usage: sudo deploy/launch-netns.sh [--bin-dir DIR] [--scene FILE] [--domain N]
 #                                    [--discovery-server] [--out plan.json] [--test]
 #                                    [-- extra `ftwire plan` arguments]
-#   --bin-dir DIR        where ftwire-plan and ftwire are (default: build/bin next to deploy/)
+#   --bin-dir DIR        where ftwire-plan and ftwire are (default: build/release/bin)
 #   --scene FILE         scene with a problem: section (default deploy/scenes/narrow_passage.yaml)
-#   --domain N           DDS domain id (default 126)
-#   --discovery-server   run fast-discovery-server on 10.77.0.1:11811 and use it from both sides
-#   --test               run twice (multicast discovery, then discovery server), check the plan
-#                        files; exit 77 (skip) without root or `ip netns`
+#   --domain N           DDS domain id (default 42)
+#   --discovery-server   discovery through fast-discovery-server on 10.77.0.2:11811 (robot side,
+#                        profile deploy/dds/discovery-server-udp-only.xml) instead of multicast;
+#                        the multicast routes are removed, so nothing else can discover
+#   --test               run twice (multicast discovery, then the discovery server) and check:
+#                        a plan file with waypoints and shapes; `ftwire status` on the robot side
+#                        sees ftwire-plan; ftwire-plan maps no Fast DDS shared-memory segment
+#                        (the profile applies). Exit 77 (skip) without root or `ip netns`
 # Exit: 0 success, 1 failure, 77 skipped (not root / no ip netns).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-bin_dir="$here/../build/bin"
+bin_dir="$here/../build/release/bin"
 scene="$here/scenes/narrow_passage.yaml"
-domain=126
+domain=42
 use_ds=0
 test_mode=0
 out=""
@@ -34,7 +38,7 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --test) test_mode=1; shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "launch-netns.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -47,14 +51,19 @@ for b in ftwire-plan ftwire; do
   [[ -x "$bin_dir/$b" ]] || { echo "launch-netns.sh: $bin_dir/$b not found (--bin-dir)" >&2; exit 1; }
 done
 profiles="$here/dds/profiles-udp-only.xml"
+ds_profile="$here/dds/discovery-server-udp-only.xml"
+for f in "$profiles" "$ds_profile" "$scene"; do
+  [[ -f "$f" ]] || { echo "launch-netns.sh: $f not found" >&2; exit 1; }
+done
 
 tag="$$"
-ns_ws="ftw-ws-$tag"   # workstation: ftwire-plan (+ discovery server)
-ns_rb="ftw-rb-$tag"   # robot: the client
+ns_ws="ftw-ws-$tag"   # workstation: ftwire-plan
+ns_rb="ftw-rb-$tag"   # robot: the client, the discovery server
 veth_ws="fw${tag}w"
 veth_rb="fw${tag}r"
 ip_ws=10.77.0.1
 ip_rb=10.77.0.2
+ds_port=11811
 work="$(mktemp -d /tmp/ftwire-netns.XXXXXX)"
 pids=()
 
@@ -82,37 +91,73 @@ for side in "ws $veth_ws $ip_ws" "rb $veth_rb $ip_rb"; do
   ip -n "$ns" link set lo up
   ip -n "$ns" addr add "$addr/24" dev "$dev"
   ip -n "$ns" link set "$dev" up multicast on
-  ip -n "$ns" route add 224.0.0.0/4 dev "$dev"   # SPDP multicast discovery over the veth link
 done
 echo "namespaces: $ns_ws ($ip_ws, ftwire-plan) <-> $ns_rb ($ip_rb, client), UDP only, domain $domain"
 
-# One run: service in the workstation namespace, client in the robot namespace.
+# SPDP multicast discovery over the veth link: on for multicast runs, off with the discovery
+# server (then only the server can introduce the two sides).
+multicast() {
+  local ns
+  for ns in "$ns_ws" "$ns_rb"; do
+    if [[ "$1" == on ]]; then
+      ip -n "$ns" route replace 224.0.0.0/4 dev "$( [[ $ns == "$ns_ws" ]] && echo "$veth_ws" || echo "$veth_rb")"
+    else
+      ip -n "$ns" route del 224.0.0.0/4 2>/dev/null || true
+    fi
+  done
+}
+
+# Fast DDS shared-memory segments (/dev/shm/fastrtps_*) that process $1 maps or holds open.
+shm_segments() {
+  { grep -o '/dev/shm/fastrtps_[^ ]*' "/proc/$1/maps" 2>/dev/null || true
+    ls -l "/proc/$1/fd" 2>/dev/null | grep -o '/dev/shm/fastrtps_[^ ]*' || true; } | sort -u
+}
+
+# One run: ftwire-plan in the workstation namespace, the client in the robot namespace.
+# $1: 1 = through the discovery server; $2: plan file. With $3 = check, also the --test checks.
 run_once() {
-  local ds="$1" plan_out="$2"
-  local ds_spec="" cfg="$work/plan-$ds.yaml"
+  local ds="$1" plan_out="$2" check="${3:-}"
+  local cfg="$work/plan-$ds.yaml" dds_args=()
   {
     echo "dds:"
     echo "  domain_id: $domain"
-    [[ "$ds" == 1 ]] && echo "  discovery_server: \"$ip_ws:11811\""
+    [[ "$ds" == 1 ]] && echo "  discovery_server: \"$ip_rb:$ds_port\""
     echo "ftwire-plan:"
     echo "  max_concurrent: 1"
   } >"$cfg"
   if [[ "$ds" == 1 ]]; then
     command -v fast-discovery-server >/dev/null || { echo "fast-discovery-server not found" >&2; return 1; }
-    ip netns exec "$ns_ws" fast-discovery-server -i 0 -l "$ip_ws" -p 11811 >"$work/ds.log" 2>&1 &
+    multicast off
+    ip netns exec "$ns_rb" fast-discovery-server -i 0 -l "$ip_rb" -p "$ds_port" -x "$ds_profile" \
+      >"$work/ds.log" 2>&1 &
     pids+=("$!")
-    ds_spec="$ip_ws:11811"
+    dds_args=(--discovery-server "$ip_rb:$ds_port")
     sleep 1
+  else
+    multicast on
   fi
   ip netns exec "$ns_ws" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
     "$bin_dir/ftwire-plan" --config "$cfg" >"$work/plan-service-$ds.log" 2>&1 &
   local svc=$!
   pids+=("$svc")
-  local args=(plan --scene "$scene" --out "$plan_out" --domain "$domain" --discover 30)
-  [[ -n "$ds_spec" ]] && args+=(--discovery-server "$ds_spec")
+  local args=(plan --scene "$scene" --out "$plan_out" --domain "$domain" --discover 30 "${dds_args[@]}")
   local rc=0
   ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
     "$bin_dir/ftwire" "${args[@]}" "${extra[@]}" || rc=$?
+  if [[ "$check" == check && "$rc" == 0 ]]; then
+    # The robot side's view: ftwire status lists the remote planner.
+    ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+      "$bin_dir/ftwire" status --domain "$domain" --wait 6 "${dds_args[@]}" >"$work/status-$ds.txt" 2>&1 || true
+    cat "$work/status-$ds.txt"
+    if ! grep -q '^ftwire-plan .* \(ok\|degraded\) ' "$work/status-$ds.txt"; then
+      echo "FAIL: ftwire status on the robot side does not list ftwire-plan"; rc=1
+    fi
+    local segs
+    segs="$(shm_segments "$svc")"
+    if [[ -n "$segs" ]]; then
+      echo "FAIL: ftwire-plan uses shared memory (the UDP-only profile did not apply): $segs"; rc=1
+    fi
+  fi
   kill -TERM "$svc" 2>/dev/null || true
   local src=0
   wait "$svc" || src=$?
@@ -124,11 +169,13 @@ if [[ "$test_mode" == 1 ]]; then
   status=0
   for ds in 0 1; do
     f="$work/plan-$ds.json"
-    if run_once "$ds" "$f" && grep -q '"waypoints"' "$f" && grep -q '"shape"' "$f"; then
-      echo "PASS: plan across namespaces ($([[ $ds == 1 ]] && echo discovery server || echo multicast discovery))"
+    what="$([[ $ds == 1 ]] && echo "discovery server $ip_rb:$ds_port, no multicast" || echo "multicast discovery")"
+    if run_once "$ds" "$f" check && grep -q '"waypoints"' "$f" && grep -q '"shape"' "$f"; then
+      echo "PASS: plan across namespaces ($what)"
     else
-      echo "FAIL: plan across namespaces (discovery server: $ds)"; status=1
+      echo "FAIL: plan across namespaces ($what)"; status=1
       cat "$work/plan-service-$ds.log" >&2 || true
+      [[ "$ds" == 1 ]] && { cat "$work/ds.log" >&2 || true; }
     fi
   done
   exit "$status"

@@ -20,4 +20,7 @@ ftwire_add_library(control
     src/runner.cpp
     src/experiment_pairs.cpp
     src/forward_model.cpp
-  DEPS ftwire::rod ftwire::geometry Eigen3::Eigen)
+    src/fused_feedback.cpp
+    src/bias_tracker.cpp
+    src/fusion_config_reader.cpp
+  DEPS ftwire::rod ftwire::estimation ftwire::config ftwire::geometry Eigen3::Eigen)

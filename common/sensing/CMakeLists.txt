@@ -20,6 +20,7 @@ ftwire_add_library(sensing
     src/queued_driver.cpp
     src/rdt_protocol.cpp
     src/sequence_tracker.cpp
+    src/shape_calibration_fit.cpp
     src/tare.cpp
   DEPS ftwire::geometry Eigen3::Eigen yaml-cpp Threads::Threads
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,5 +1,7 @@
 #include "arm_config.hpp"
 
+#include "ftwire/control/fusion_config_reader.hpp"
+
 namespace ftwire::arm {
 
 ArmConfig read_arm_config(const config::Config& s) {
@@ -26,7 +28,12 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "require_converged_params",
                 "model",
                 "line_density_kg_m",
-                "gravity_world"});
+                "gravity_world",
+                "max_samples",
+                "refine_samples",
+                "target_resolution",
+                "resolution_z",
+                "fusion"});
   ArmConfig c;
   auto& k = c.controller;
   k.gain = s.number("gain", k.gain, 1e-6, 1.999);
@@ -34,6 +41,14 @@ ArmConfig read_arm_config(const config::Config& s) {
   k.waypoint_tolerance = s.number("waypoint_tolerance", k.waypoint_tolerance, 1e-9, 100.0);
   k.max_steps = static_cast<int>(s.number("max_steps", k.max_steps, 1, 1e6));
   k.samples = static_cast<int>(s.number("samples", k.samples, 1, 10000));
+  k.max_samples = static_cast<int>(s.number("max_samples", k.max_samples, 0, 100000));
+  if (k.max_samples != 0 && k.max_samples < k.samples)
+    throw s.error("max_samples", "must be 0 (fixed n) or >= samples");
+  k.refine_samples = static_cast<int>(s.number("refine_samples", k.refine_samples, 0, 100000));
+  if (k.refine_samples != 0 && k.refine_samples < k.samples)
+    throw s.error("refine_samples", "must be 0 (off) or >= samples");
+  k.target_resolution = s.number("target_resolution", k.target_resolution, 0.0, 100.0);
+  k.resolution_z = s.number("resolution_z", k.resolution_z, 0.0, 100.0);
   k.limits.max_translation = s.number("max_step_translation", k.limits.max_translation, 1e-6, 1.0);
   k.limits.max_rotation = s.number("max_step_rotation", k.limits.max_rotation, 1e-6, 3.14159);
   k.workspace.enabled = s.get<bool>("workspace_enabled", k.workspace.enabled);
@@ -78,6 +93,7 @@ ArmConfig read_arm_config(const config::Config& s) {
   c.gravity_world = control::Vec3(g[0], g[1], g[2]);
   if (!c.gravity_world.allFinite() || c.gravity_world.norm() > 1e3)
     throw s.error("gravity_world", "must be finite, |g| <= 1000 m/s²");
+  c.fusion = control::read_fusion_config(s.section("fusion"), c.fusion);
   if (auto e = k.validate()) throw s.error("gain", *e);
   return c;
 }

@@ -3,6 +3,7 @@
 /// and units are listed in services/arm/README.md; every key is optional.
 #include "ftwire/config/config.hpp"
 #include "ftwire/control/config.hpp"
+#include "ftwire/control/fused_feedback.hpp"
 #include "ftwire/rod/wire_params.hpp"
 
 namespace ftwire::arm {
@@ -23,6 +24,9 @@ struct ArmConfig {
   /// from ArmState.base_world at the start of each task.
   double line_density_kg_m = 0.0;
   control::Vec3 gravity_world{0.0, 0.0, -9.80665};
+  /// Feedback = the averaged wrench fused with the measured pose (section `fusion:`,
+  /// control/fusion_config_reader.hpp); `enabled: false`: the averaged wrench alone.
+  control::FusionConfig fusion;
 };
 
 /// Reads and checks the section; throws config::ConfigError naming the key and the file.

@@ -275,10 +275,12 @@ void ArmService::run_task(const Request& r) {
   status(r, S::ACCEPTED, 0.0, NAN, 0, 0, "");
   rod::WireParams model;
   Feedback fb;
+  Rest rest;
   {
     std::unique_lock lock(mutex_);
-    gate_ =
-        control::FeedbackGate(control::apply(cfg_.controller, spec->overrides).samples, cfg_.stale_timeout_s);
+    model = params_;
+    gate_ = control::FeedbackGate(averaging(control::apply(cfg_.controller, spec->overrides), model),
+                                  cfg_.stale_timeout_s);
     const std::int64_t now = steady_ns();
     gate_.begin(now);
     if (last_sent_id_) gate_.command_sent(*last_sent_id_, now);  // settle on our last command first
@@ -286,8 +288,8 @@ void ArmService::run_task(const Request& r) {
     task_first_command_id_ =
         last_sent_id_ ? *last_sent_id_ + 1 : 0;  // a refusal before the task is not its own
     task_active_ = true;
-    model = params_;
     fb = wait_feedback(lock, r);
+    if (std::holds_alternative<control::Vec6>(fb)) rest = {gate_.feedback_covariance(), gate_.samples()};
   }
   // The loaded model sees the weight in the base wire frame: g from the base gripper's world
   // orientation, fixed for the task (the base gripper does not move during one).
@@ -329,8 +331,10 @@ void ArmService::run_task(const Request& r) {
     end(S::REJECTED, "bad input: " + loading_error, false);
     return;
   }
-  control::Vec6 a = std::get<control::Vec6>(fb);
   control::Pose b = driver_->state()->b;
+  control::Feedback fused =
+      feedback(model, controller.loading, std::get<control::Vec6>(fb), rest, b, std::nullopt);
+  control::Vec6 a = fused.a;
   if (auto e = ctl.start(*spec, b, a)) {
     error_now = rod::distance(model, spec->final_goal(), a);
     end(S::REJECTED, "bad input: " + *e, false);
@@ -339,13 +343,13 @@ void ArmService::run_task(const Request& r) {
   spdlog::info("ftwire-arm: task {} of {} ({}): error {:.4f}", r.request_id(), r.client(),
                control::to_string(spec->mode), rod::distance(model, spec->final_goal(), a));
   while (true) {
-    const control::Decision d = ctl.update(b, a);
+    const control::Decision d = ctl.update(b, a, fused.covariance);
     error_now = d.error;
     waypoint = d.waypoint;
     progress = d.progress;
     step = d.step;
     if (d.action == control::Action::kSucceeded) {
-      end(S::SUCCEEDED, "", false);
+      end(S::SUCCEEDED, d.detail, false);
       return;
     }
     if (d.terminal()) {
@@ -353,19 +357,57 @@ void ArmService::run_task(const Request& r) {
       return;
     }
     status(r, S::RUNNING, d.progress, d.error, d.step, d.waypoint, "");
-    const std::uint64_t id = send(d.target);
+    const bool move = d.action == control::Action::kMove;  // else kMeasure: hold, average longer
+    const std::uint64_t id = move ? send(d.target) : 0;
     {
       std::unique_lock lock(mutex_);
-      gate_.command_sent(id, steady_ns());
+      control::ControllerConfig next = ctl.config();
+      next.samples = d.samples > 0 ? d.samples : next.samples;
+      gate_.set_rule(averaging(next, model));
+      if (move) {
+        gate_.command_sent(id, steady_ns());
+      } else {
+        gate_.remeasure();
+      }
       fb = wait_feedback(lock, r);
+      if (std::holds_alternative<control::Vec6>(fb)) rest = {gate_.feedback_covariance(), gate_.samples()};
     }
     if (auto* v = std::get_if<Verdict>(&fb)) {
       end_on(*v);
       return;
     }
-    a = std::get<control::Vec6>(fb);
     b = driver_->state()->b;
+    fused = feedback(model, controller.loading, std::get<control::Vec6>(fb), rest, b, a);
+    a = fused.a;
   }
+}
+
+control::AveragingRule ArmService::averaging(const control::ControllerConfig& k,
+                                             const rod::WireParams& model) {
+  control::AveragingRule rule;
+  rule.samples = k.samples;
+  rule.max_samples = k.max_samples;
+  rule.target_resolution = k.target_resolution;
+  rule.scale = rod::normalise(model, control::Vec6::Ones());
+  return rule;
+}
+
+control::Feedback ArmService::feedback(const rod::WireParams& model, const control::Loading& load,
+                                       const control::Vec6& a_avg, const Rest& rest, const control::Pose& b,
+                                       const std::optional<control::Vec6>& seed) {
+  control::BiasTracker* bias = nullptr;
+  if (cfg_.fusion.enabled && cfg_.fusion.track_bias) {
+    if (!bias_) bias_.emplace(cfg_.fusion.bias_std, cfg_.fusion.drift_std);
+    bias_->predict(steady_ns());
+    bias = &*bias_;
+  }
+  control::Feedback f = control::fused_feedback(model, load, cfg_.fusion, a_avg, rest.covariance,
+                                                rest.samples, b, seed, bias, true);
+  if (!f.ok) spdlog::warn("ftwire-arm: feedback from the wrench alone: {}", f.error);
+  if (f.ok && !f.consistent)
+    spdlog::warn("ftwire-arm: wrench and pose disagree (chi2 {:.1f} over {} samples): contact or model error",
+                 f.chi2, rest.samples);
+  return f;
 }
 
 void ArmService::hold() {

@@ -22,6 +22,7 @@
 #include "dds_driver.hpp"
 #include "ftwire/control/controller.hpp"
 #include "ftwire/control/feedback_gate.hpp"
+#include "ftwire/control/fused_feedback.hpp"
 #include "ftwire/service/service.hpp"
 
 namespace ftwire::arm {
@@ -39,6 +40,11 @@ class ArmService : public service::Service {
   using Request = wire_msgs::msg::TaskRequest;
   /// Averaged feedback ã, or why waiting for it ended.
   using Feedback = std::variant<control::Vec6, control::Verdict>;
+  /// What the gate knew about the average at rest: its covariance (if estimated) and size.
+  struct Rest {
+    std::optional<control::Mat6> covariance;
+    int samples = 0;
+  };
 
   void on_request(const Request& r);
   void on_wire_state(const wire_msgs::msg::WireState& m);
@@ -50,6 +56,13 @@ class ArmService : public service::Service {
   void run_task(const Request& r);
   /// Waits (lock held on entry and exit) for the gate's feedback or a reason to stop.
   Feedback wait_feedback(std::unique_lock<std::mutex>& lock, const Request& r);
+  /// The gate's averaging rule for controller settings k and the model's normalisation.
+  static control::AveragingRule averaging(const control::ControllerConfig& k, const rod::WireParams& model);
+  /// The controller's feedback at rest: ã fused with the measured pose b (cfg_.fusion), logged
+  /// when the fusion fails (then ã alone) or the two measurements disagree.
+  control::Feedback feedback(const rod::WireParams& model, const control::Loading& load,
+                             const control::Vec6& a_avg, const Rest& rest, const control::Pose& b,
+                             const std::optional<control::Vec6>& seed);
   /// Sends a command holding the arm's last reported pose (if any).
   void hold();
   std::uint64_t send(const control::Pose& target);
@@ -69,6 +82,7 @@ class ArmService : public service::Service {
   std::optional<control::Verdict> event_;    ///< collision/snap/refused command during the active task
   std::uint64_t task_first_command_id_ = 0;  ///< id of the active task's first command
   control::FeedbackGate gate_{1, 0.5};
+  std::optional<control::BiasTracker> bias_;  ///< worker only: the sensor's drift, across tasks
   rod::WireParams params_;
   std::optional<std::int64_t> last_arm_ns_;
   std::uint64_t next_command_id_ = 1;

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ftwire/control/fusion_config_reader.hpp"
 #include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/dds/convert.hpp"
 #include "ftwire/dds/time.hpp"
@@ -38,7 +39,8 @@ std::string ShapeService::describe() const {
 void ShapeService::configure(const config::Config& s) {
   s.allow_only({"backend", "line_density_kg_m", "gravity_world", "base_orientation_world", "nominal",
                 "points", "stability", "frames", "self_intersection", "steps", "frame_id", "marker_rate_hz",
-                "marker_width_m", "monitor", "collision", "max_backlog"});
+                "marker_width_m", "monitor", "collision", "max_backlog", "fusion"});
+  fusion_ = control::read_fusion_config(s.section("fusion"), fusion_);
   backend_name_ = s.get<std::string>("backend", "analytic");
   if (backend_name_ != "analytic" && backend_name_ != "loaded")
     throw s.error("backend", "must be 'analytic' or 'loaded' (got '" + backend_name_ + "')");
@@ -197,6 +199,8 @@ void ShapeService::on_arm(const wire_msgs::msg::ArmState& m) {
   std::optional<geometry::Vec6> a_latest;
   {
     std::lock_guard lock(mutex_);
+    a.still_since_ns =
+        a.moving ? 0 : (arm_ && arm_->still_since_ns != 0 ? arm_->still_since_ns : a.receive_ns);
     arm_ = a;
     params = current_params_;
     generation = params_generation_;
@@ -357,7 +361,9 @@ void ShapeService::run() {
       (void)loaded_->set_gravity_base(R.transpose() * gravity_world_);  // finite: R orthonormal
     }
     const std::int64_t t0 = steady_ns();
-    const estimation::ShapeEstimate e = backend_->estimate(dds::from_array(m->a()));
+    const geometry::Vec6 measured = dds::from_array(m->a());
+    const geometry::Vec6 a = wire_state_at_rest(*m);
+    const estimation::ShapeEstimate e = backend_->estimate(a);
     const auto dt = static_cast<std::uint64_t>(steady_ns() - t0);
     compute_ns_total_.fetch_add(dt, std::memory_order_relaxed);
     if (dt > compute_ns_max_.load(std::memory_order_relaxed))
@@ -368,13 +374,79 @@ void ShapeService::run() {
       ctx_->health->set_error("shape failed for seq " + std::to_string(m->seq()) + ": " + e.error);
       continue;
     }
-    publish_shape(*m, e);
+    publish_shape(*m, e, a);
     publish_marker(*m, e);
-    if (monitor_) monitor(*m, e);
+    if (monitor_) monitor(*m, a == measured ? e.tip : model_tip(measured));
   }
 }
 
-void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e) {
+geometry::Vec6 ShapeService::wire_state_at_rest(const wire_msgs::msg::WireState& m) {
+  geometry::Vec6 measured = dds::from_array(m.a());
+  if (!fusion_.enabled) return measured;
+  std::optional<geometry::Pose> b;
+  {
+    std::lock_guard lock(mutex_);
+    const std::int64_t now = steady_ns();
+    // Still for kFusionSettleS: the sensing filter's output has caught up with the pose.
+    if (arm_ && !arm_->moving && static_cast<double>(now - arm_->receive_ns) < arm_state_max_age_s_ * 1e9 &&
+        arm_->still_since_ns != 0 && static_cast<double>(now - arm_->still_since_ns) >= kFusionSettleS * 1e9)
+      b = arm_->b;
+  }
+  if (!b) {
+    fused_seed_.reset();  // moving or no fresh pose: the wrench alone (less the tracked bias)
+    rest_.reset();
+    rest_bias_updated_ = false;
+    return bias_ ? geometry::Vec6(measured - bias_->bias()) : measured;
+  }
+  // At rest the wire does not move: the running mean of the samples since it stopped (its
+  // covariance from the samples, AR(1)-corrected) is fused, so the estimate sharpens with rest.
+  // A sample 5 σ off the window's mean (a contact at rest) starts the window again.
+  if (const auto w = rest_.so_far();
+      w && ((measured - w->first).cwiseAbs().array() > 5.0 * fusion_.sample_std.array()).any()) {
+    rest_.reset();
+    rest_bias_updated_ = false;
+  }
+  rest_.add(measured);
+  const auto window = rest_.so_far();
+  const geometry::Vec6 wrench = window ? window->first : measured;
+  const std::optional<geometry::Mat6> wrench_cov =
+      window ? std::optional<geometry::Mat6>(window->second) : std::nullopt;
+  control::Loading load;
+  if (loaded_ != nullptr) {
+    load.line_density_kg_m = loaded_->line_density();
+    load.gravity_base = loaded_->gravity_base();
+  }
+  control::BiasTracker* bias = nullptr;
+  bool update_bias = false;
+  if (fusion_.track_bias) {
+    if (!bias_) bias_.emplace(fusion_.bias_std, fusion_.drift_std);
+    bias_->predict(steady_ns());
+    bias = &*bias_;
+    // Once per rest, with the full window: the same samples must not count twice.
+    update_bias = rest_.ready() && !rest_bias_updated_;
+    rest_bias_updated_ = rest_bias_updated_ || update_bias;
+  }
+  const auto f = control::fused_feedback(backend_->params(), load, fusion_, wrench, wrench_cov,
+                                         std::max(1, rest_.count()), *b, fused_seed_, bias, update_bias);
+  if (!f.ok) {
+    fusion_failures_.fetch_add(1, std::memory_order_relaxed);
+    fused_seed_.reset();
+    return measured;
+  }
+  if (!f.fused) {  // the wrench disagrees with the pose (contact, model error): as measured
+    inconsistent_.fetch_add(1, std::memory_order_relaxed);
+    fused_seed_.reset();
+    rest_.reset();  // a contact changes the wrench: start the window again
+    rest_bias_updated_ = false;
+    return f.a;
+  }
+  fused_.fetch_add(1, std::memory_order_relaxed);
+  fused_seed_ = f.a;
+  return f.a;
+}
+
+void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e,
+                                 const geometry::Vec6& a) {
   wire_msgs::msg::WireShape s;
   s.header().stamp(m.header().stamp());
   s.header().frame_id(frame_id_);
@@ -395,7 +467,7 @@ void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estim
   s.model(backend_->model());
   s.source_sequence(m.seq());
   s.raw_stamp(m.raw_stamp());
-  s.a(m.a());
+  s.a(dds::to_array(a));
   shape_pub_->publish(s);
   ctx_->health->count_out();
   published_.fetch_add(1, std::memory_order_relaxed);
@@ -426,7 +498,17 @@ void ShapeService::publish_marker(const wire_msgs::msg::WireState& m, const esti
   marker_pub_->publish(mk);
 }
 
-void ShapeService::monitor(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e) {
+geometry::Pose ShapeService::model_tip(const geometry::Vec6& a) {
+  rod::ForwardOptions fo = loaded_ != nullptr ? loaded_->forward_options() : rod::ForwardOptions{};
+  fo.points = 2;
+  fo.jacobian = false;
+  fo.stability = false;
+  fo.self_intersection = false;
+  const auto f = rod::forward(backend_->params(), a, fo);
+  return f.ok ? f.tip : geometry::Pose(geometry::Pose::Identity());
+}
+
+void ShapeService::monitor(const wire_msgs::msg::WireState& m, const geometry::Pose& predicted) {
   std::optional<Arm> arm;
   {
     std::lock_guard lock(mutex_);
@@ -434,12 +516,12 @@ void ShapeService::monitor(const wire_msgs::msg::WireState& m, const estimation:
   }
   if (!arm || static_cast<double>(steady_ns() - arm->receive_ns) > arm_state_max_age_s_ * 1e9) return;
   const std::int64_t stamp = dds::from_msg_time(m.header().stamp());
-  const sensing::ModelResidual r = monitor_->update(stamp, e.tip, arm->b);
+  const sensing::ModelResidual r = monitor_->update(stamp, predicted, arm->b);
   if (!r.valid) return;
   geometry_msgs::msg::PoseStamped ps;
   ps.header().stamp(m.header().stamp());
   ps.header().frame_id("second_wire");
-  ps.pose(dds::to_msg(arm->b.inverse() * e.tip));
+  ps.pose(dds::to_msg(arm->b.inverse() * predicted));
   residual_pub_->publish(ps);
   if (r.raised) {
     wire_msgs::msg::Event ev;
@@ -483,11 +565,13 @@ void ShapeService::stop() {
         n > 0 ? 1e-3 * static_cast<double>(compute_ns_total_.load()) / static_cast<double>(n) : 0.0;
     spdlog::info(
         "{}: {} wire state(s) received, {} invalid, {} skipped (newer waiting), {} failed, {} shape(s) "
-        "published, {} collision(s), {} arm state(s) without a motion prediction; backend time per shape "
-        "mean {:.1f} us, max {:.1f} us",
+        "published ({} fused with the arm's pose at rest, {} disagreeing with it, {} fusion failure(s)), {} "
+        "collision(s), {} arm "
+        "state(s) without a motion prediction; time per shape (fusion included) mean {:.1f} us, max {:.1f} "
+        "us",
         name(), received_.load(), invalid_.load(), mailbox_->skipped(), failed_.load(), published_.load(),
-        collisions_.load(), jacobian_failures_.load(), mean_us,
-        1e-3 * static_cast<double>(compute_ns_max_.load()));
+        fused_.load(), inconsistent_.load(), fusion_failures_.load(), collisions_.load(),
+        jacobian_failures_.load(), mean_us, 1e-3 * static_cast<double>(compute_ns_max_.load()));
   }
   shape_pub_.reset();
   marker_pub_.reset();

@@ -7,7 +7,9 @@
 /// (measured b, arm moving; base_world: with `backend: loaded` gravity in the base wire frame is
 /// R_base_worldᵀ·gravity_world from the latest ArmState carrying a unit quaternion, else from the
 /// configured `base_orientation_world`).
-/// Produces: WireShape (topics::kShape) for every valid WireState the worker gets to;
+/// Produces: WireShape (topics::kShape) for every valid WireState the worker gets to (at rest,
+/// with `fusion.enabled` (default), of the mean of the samples since the arm stopped (up to
+/// kRestWindow) fused with the measured pose: WireShape.a);
 /// visualization_msgs/Marker LINE_STRIP (topics::kShapeMarker, frame "base_wire", decimated);
 /// model residual (topics::kModelResidual, geometry_msgs/PoseStamped: the pose
 /// E = b_measured⁻¹ · b_predicted, i.e. the predicted second-gripper wire frame expressed in the
@@ -42,7 +44,9 @@
 #include <optional>
 #include <thread>
 
+#include "ftwire/control/fused_feedback.hpp"
 #include "ftwire/control/motion_jacobian.hpp"
+#include "ftwire/control/wrench_averager.hpp"
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/estimation/latest_mailbox.hpp"
@@ -60,6 +64,12 @@ namespace ftwire::services {
 /// burst; with 16 the burst overflowed (0.32 % lost). At ≈ 50 µs per shape a full backlog of 128
 /// drains in ≈ 6 ms, so latency stays bounded.
 inline constexpr std::size_t kDefaultBacklog = 128;
+/// The arm must be still this long before a wire state is fused with its pose, s: the sensing
+/// low-pass (Butterworth, 20 Hz) takes ≈ 50 ms to settle on the new wrench after a motion.
+inline constexpr double kFusionSettleS = 0.1;
+/// Samples of the rest window fused with the pose (1 s at 100 Hz, 0.2 s at 1 kHz): the wrench's
+/// noise in the directions the pose leaves loose shrinks ∝ 1/√n; drift over 1 s is far below it.
+inline constexpr int kRestWindow = 100;
 
 class ShapeService final : public service::Service {
  public:
@@ -80,6 +90,7 @@ class ShapeService final : public service::Service {
     std::int64_t receive_ns = 0;           ///< local steady time of reception, ns
     std::int64_t stamp_ns = 0;             ///< ArmState header stamp (the samples' clock), ns
     std::optional<geometry::Mat3> base_R;  ///< base wire frame orientation in the world, if sent
+    std::int64_t still_since_ns = 0;       ///< local steady time the arm stopped moving (0: moving)
   };
 
   void run();  ///< worker thread
@@ -90,9 +101,19 @@ class ShapeService final : public service::Service {
   void ensure_detector();
   /// Runs the detector on released samples and publishes its events. collision_mutex_ held.
   void detect(const std::vector<sensing::AlignedSample>& released);
-  void publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
+  /// The wire state to estimate the shape of: with `fusion.enabled` and the arm at rest (a fresh
+  /// ArmState, not moving), the sample fused with the measured pose b (control/fused_feedback.hpp,
+  /// warm-started from the previous one); otherwise the sample itself. Worker thread.
+  geometry::Vec6 wire_state_at_rest(const wire_msgs::msg::WireState& m);
+  /// WireShape.a is `a`, the wire state the shape was computed from (fused or measured).
+  void publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e,
+                     const geometry::Vec6& a);
   void publish_marker(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
-  void monitor(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
+  /// The model monitor on the tip predicted from the measured wrench (not the fused one, which
+  /// the pose has pulled towards b).
+  void monitor(const wire_msgs::msg::WireState& m, const geometry::Pose& predicted);
+  /// Γ(a): the model's tip pose for a measured wire state (weight included with `backend: loaded`).
+  geometry::Pose model_tip(const geometry::Vec6& a);
 
   // Configuration.
   std::string backend_name_ = "analytic";
@@ -116,6 +137,7 @@ class ShapeService final : public service::Service {
   /// Subtract the arm's motion J⁻¹·δb (MotionAligner); off: the `moving` flag and threshold_moving.
   bool collision_predict_motion_ = true;
   sensing::MotionAlignmentConfig alignment_config_;
+  control::FusionConfig fusion_;  ///< `fusion:` section: pose–wrench fusion at rest
 
   // Runtime.
   service::Context* ctx_ = nullptr;
@@ -152,7 +174,12 @@ class ShapeService final : public service::Service {
   std::optional<geometry::Vec6> latest_a_;  ///< latest valid wire state, N·m and N (for J)
 
   std::uint64_t collision_generation_ = 0;
-  std::int64_t last_marker_ns_ = 0;  ///< worker only
+  std::int64_t last_marker_ns_ = 0;           ///< worker only
+  std::optional<geometry::Vec6> fused_seed_;  ///< worker only: the last fused state (warm start)
+  /// Worker only: samples since the arm came to rest (the first kRestWindow), reset on motion.
+  control::WrenchAverager rest_{kRestWindow};
+  bool rest_bias_updated_ = false;            ///< worker only: this rest updated the bias tracker
+  std::optional<control::BiasTracker> bias_;  ///< worker only: the sensor's drift
 
   std::atomic<std::uint64_t> received_{0};
   std::atomic<std::uint64_t> invalid_{0};
@@ -161,6 +188,9 @@ class ShapeService final : public service::Service {
   std::atomic<std::uint64_t> collisions_{0};
   std::atomic<std::uint64_t> jacobian_failures_{0};  ///< arm states whose interval got no prediction
   std::atomic<std::uint64_t> computed_{0};           ///< backend calls
+  std::atomic<std::uint64_t> fused_{0};              ///< states fused with the arm's pose
+  std::atomic<std::uint64_t> fusion_failures_{0};    ///< fusions that failed (sample used as is)
+  std::atomic<std::uint64_t> inconsistent_{0};       ///< fused samples that disagreed with the pose
   std::atomic<std::uint64_t> compute_ns_total_{0};   ///< wall time in the backend, ns
   std::atomic<std::uint64_t> compute_ns_max_{0};     ///< ns
 };

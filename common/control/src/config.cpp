@@ -24,6 +24,14 @@ std::optional<std::string> ControllerConfig::validate() const {
     return "max step rotation must be > 0 rad (got " + num(limits.max_rotation) + ")";
   }
   if (samples < 1) return "samples must be >= 1 (got " + std::to_string(samples) + ")";
+  if (max_samples != 0 && max_samples < samples)
+    return "max samples must be 0 (fixed n) or >= samples (got " + std::to_string(max_samples) + ")";
+  if (refine_samples != 0 && refine_samples < samples)
+    return "refine samples must be 0 (off) or >= samples (got " + std::to_string(refine_samples) + ")";
+  if (!(target_resolution >= 0.0) || !std::isfinite(target_resolution))
+    return "target resolution must be >= 0 (got " + num(target_resolution) + ")";
+  if (!(resolution_z >= 0.0) || !std::isfinite(resolution_z))
+    return "resolution z must be >= 0 (got " + num(resolution_z) + ")";
   if (!positive(tolerance)) return "tolerance epsilon must be > 0 (got " + num(tolerance) + ")";
   if (!positive(waypoint_tolerance)) {
     return "waypoint tolerance must be > 0 (got " + num(waypoint_tolerance) + ")";

@@ -15,6 +15,8 @@ const char* to_string(Action a) {
   switch (a) {
     case Action::kMove:
       return "move";
+    case Action::kMeasure:
+      return "measure";
     case Action::kSucceeded:
       return "succeeded";
     case Action::kStopped:
@@ -44,6 +46,7 @@ std::optional<std::string> TaskController::start(const TaskSpec& task, const Pos
   steps_ = 0;
   waypoint_ = 0;
   commanded_ = b0;
+  requested_samples_ = effective_.samples;
   initial_error_ = rod::distance(model_, task.final_goal(), a0);
   waypoint_initial_error_ =
       task.mode == Mode::kTrack ? rod::distance(model_, task.path.front(), a0) : initial_error_;
@@ -68,14 +71,26 @@ Decision TaskController::finish(Decision d) {
   return d;
 }
 
-Decision TaskController::update(const Pose& b, const Vec6& a_avg) {
+Decision TaskController::update(const Pose& b, const Vec6& a_avg, const std::optional<Mat6>& a_cov) {
   if (!active_) return last_;
-  return task_.mode == Mode::kOpenLoop ? update_open(b, a_avg) : update_closed(b, a_avg);
+  return task_.mode == Mode::kOpenLoop ? update_open(b, a_avg) : update_closed(b, a_avg, a_cov);
 }
 
-Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
+double TaskController::sigma_along(const Vec6& a, const Vec6& a_t, const std::optional<Mat6>& a_cov) const {
+  if (!a_cov || !a_cov->allFinite() || effective_.resolution_z <= 0.0) return 0.0;
+  const Vec6 s = rod::normalise(model_, Vec6::Ones());
+  const Vec6 e = s.cwiseProduct(a_t - a);
+  const double n = e.norm();
+  if (!(n > 0.0) || !std::isfinite(n)) return 0.0;
+  const Vec6 u = e / n;
+  const double var = u.dot(s.asDiagonal() * (*a_cov) * s.asDiagonal() * u);
+  return std::isfinite(var) && var > 0.0 ? std::sqrt(var) : 0.0;
+}
+
+Decision TaskController::update_closed(const Pose& b, const Vec6& a, const std::optional<Mat6>& a_cov) {
   Decision d;
   d.step = steps_;
+  d.tolerance = effective_.tolerance;
   if (!a.allFinite() || !b.matrix().allFinite()) {
     d.action = Action::kFailed;
     d.reason = StopReason::kModel;
@@ -85,11 +100,15 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
   }
   const Vec6 goal = task_.final_goal();
   d.error = rod::distance(model_, goal, a);
+  d.resolution = sigma_along(a, goal, a_cov);
+  d.tolerance = std::max(effective_.tolerance, effective_.resolution_z * d.resolution);
   const std::size_t n = task_.mode == Mode::kTrack ? task_.path.size() : 1;
   Vec6 target = goal;
   if (task_.mode == Mode::kTrack) {
     while (waypoint_ + 1 < n &&
-           rod::distance(model_, task_.path[waypoint_], a) < effective_.waypoint_tolerance) {
+           rod::distance(model_, task_.path[waypoint_], a) <
+               std::max(effective_.waypoint_tolerance,
+                        effective_.resolution_z * sigma_along(a, task_.path[waypoint_], a_cov))) {
       ++waypoint_;
       waypoint_initial_error_ = rod::distance(model_, task_.path[waypoint_], a);
     }
@@ -101,21 +120,41 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
       waypoint_initial_error_ > 0.0 ? 1.0 - d.waypoint_error / waypoint_initial_error_ : 1.0;
   d.progress = (static_cast<double>(waypoint_) + clamp01(within)) / static_cast<double>(n);
   const bool last_waypoint = waypoint_ + 1 >= n;
-  if (last_waypoint && d.error < effective_.tolerance) {
+  const bool refine = effective_.refine_samples > effective_.samples;
+  if (last_waypoint && d.error < d.tolerance && d.error >= effective_.tolerance && refine &&
+      requested_samples_ < effective_.refine_samples) {
+    // Within what this feedback resolves, not within ε: look longer before calling it reached.
+    d.action = Action::kMeasure;
+    d.samples = requested_samples_ = effective_.refine_samples;
+    d.target = commanded_;
+    last_ = d;
+    return d;
+  }
+  if (last_waypoint && d.error < d.tolerance) {
     d.action = Action::kSucceeded;
     d.progress = 1.0;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "error %.4g < tolerance %.4g (feedback resolution %.4g)", d.error,
+                  d.tolerance, d.resolution);
+    d.detail = buf;
     return finish(d);
   }
   if (steps_ >= effective_.max_steps) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "step budget of %d steps used up, error %.4g >= tolerance %.4g",
-                  effective_.max_steps, d.error, effective_.tolerance);
+    std::snprintf(buf, sizeof buf,
+                  "step budget of %d steps used up, error %.4g >= tolerance %.4g (feedback resolution %.4g)",
+                  effective_.max_steps, d.error, d.tolerance, d.resolution);
     d.action = Action::kFailed;
     d.reason = StopReason::kBudget;
     d.detail = buf;
     return finish(d);
   }
-  const Step s = compute_step(model_, a, target, effective_.gain, effective_.limits, effective_.loading);
+  // Chase only the part of the error the feedback resolves: shrink a_t − ã by the resolution.
+  const double to_target = rod::distance(model_, target, a);
+  const double shrink = sigma_along(a, target, a_cov);
+  const double keep = to_target > 0.0 ? std::max(0.0, 1.0 - shrink / to_target) : 0.0;
+  const Vec6 resolved = a + keep * (target - a);
+  const Step s = compute_step(model_, a, resolved, effective_.gain, effective_.limits, effective_.loading);
   if (!s.ok) {
     d.action = Action::kFailed;
     d.reason = StopReason::kModel;
@@ -137,6 +176,8 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a) {
   ++steps_;
   d.step = steps_;
   d.action = Action::kMove;
+  d.samples = requested_samples_ =
+      refine && d.error < 3.0 * d.tolerance ? effective_.refine_samples : effective_.samples;
   commanded_ = d.target;
   last_ = d;
   return d;

@@ -5,6 +5,9 @@ namespace ftwire::control {
 FeedbackGate::FeedbackGate(int samples, double stale_timeout_s)
     : averager_(samples), monitor_(stale_timeout_s) {}
 
+FeedbackGate::FeedbackGate(const AveragingRule& rule, double stale_timeout_s)
+    : averager_(rule), monitor_(stale_timeout_s) {}
+
 void FeedbackGate::begin(std::int64_t now_ns) {
   monitor_.reset(now_ns);
   averager_.reset();

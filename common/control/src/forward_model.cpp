@@ -9,9 +9,6 @@
 
 namespace ftwire::control {
 
-namespace {
-
-/// The model's options for this loading: 2 points, no self-intersection test.
 rod::ForwardOptions model_options(const Loading& load) {
   rod::ForwardOptions fo;
   fo.points = 2;
@@ -19,8 +16,6 @@ rod::ForwardOptions model_options(const Loading& load) {
   if (load.active()) fo.load = rod::weight(load.line_density_kg_m, load.gravity_base);
   return fo;
 }
-
-}  // namespace
 
 ModelPoint evaluate_model(const rod::WireParams& p, const Loading& load, const Vec6& a, bool jacobian,
                           bool stability) {

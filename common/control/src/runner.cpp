@@ -36,8 +36,10 @@ TaskOutcome run_task(TaskController& controller, Plant& plant, const TaskSpec& t
         d.detail = m.ok ? "the wire's equilibrium at the commanded pose is unstable" : m.error;
       } else {
         ++out.steps;
-        a = average(plant, n);
+        a = average(plant, d.samples > 0 ? d.samples : n);
       }
+    } else if (d.action == Action::kMeasure) {
+      a = average(plant, d.samples > 0 ? d.samples : n);
     }
     out.decisions.push_back(d);
     if (observer) observer(d);

@@ -113,6 +113,10 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
     ++lineno;
     if (line.empty() || line == "\r") continue;
     const auto cells = split(line);
+    if (cells.size() != header.size())
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": " +
+             std::to_string(cells.size()) + " columns, the header has " + std::to_string(header.size()) +
+             " (torn or malformed row)";
     CalibrationRecord rec;
     rec.index = static_cast<std::int64_t>(records.size());
     for (std::size_t i = 0; i < 6; ++i)

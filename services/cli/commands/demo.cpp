@@ -54,6 +54,10 @@ struct DemoOptions {
   double max_rotation = 0.6;      ///< rad
   bool round = false;             ///< identify with c2 = c3 (the wire's cross-section is round)
   std::vector<double> initial_b;  ///< start pose of the second gripper: x y z (m) roll pitch yaw (rad)
+  bool no_fusion = false;         ///< feedback and live shape from the wrench alone
+  double pose_std_mm = 1.0;       ///< σ of the measured gripper pose assumed by the fusion, mm
+  double pose_std_deg = 0.29;     ///< its rotation σ, degrees (0.005 rad)
+  double max_estimate_mm = 0.0;   ///< pass gate on ftwire-shape's live estimate at the goals (0 = none)
 };
 
 class Demo {
@@ -185,6 +189,7 @@ int Demo::run() {
   rec_.preset = opt_.preset;
   rec_.domain = opt_.domain >= 0 ? opt_.domain : 180 + static_cast<int>(opt_.seed % 50);
   rec_.shape_threshold_mm = 30.0;
+  rec_.estimate_threshold_mm = opt_.max_estimate_mm;
   rec_.param_threshold = 0.10;
   std::string failure;
   try {
@@ -202,7 +207,12 @@ int Demo::run() {
     // scatters by ~0.05–0.15, so ε = 0.02 was reached only by a lucky dip (a goal ran out of its
     // 200 steps hovering at 0.04–0.16). 10 samples and ε = 0.05 (≈ 5 mm of shape here; the demo
     // passes at 30 mm).
-    cfg.arm_section = "{samples: 10, tolerance: 0.05}";
+    // Near the goal 60 samples (0.6 s at 100 Hz): on the soft 2 mm wire the pose leaves a few
+    // directions of a loose, and only longer averages resolve them (ftwire-arm refine_samples).
+    cfg.arm_section = "{samples: 10, refine_samples: 60, tolerance: 0.05}";
+    cfg.fusion = !opt_.no_fusion;
+    cfg.pose_std_m = opt_.pose_std_mm * 1e-3;
+    cfg.pose_std_rad = opt_.pose_std_deg * M_PI / 180.0;
     const auto& w = sys_.write_config(cfg);
     rec_.c_true = {w.c.x(), w.c.y(), w.c.z()};
     rec_.L_true = w.L;
@@ -246,6 +256,9 @@ int Demo::run() {
       why = "goal " + std::to_string(i + 1) + " not reached: " + rec_.goals[i].reason;
     else if (!(rec_.goals[i].shape_error_mm <= rec_.shape_threshold_mm))
       why = "goal " + std::to_string(i + 1) + " shape error above threshold";
+    else if (rec_.estimate_threshold_mm > 0.0 &&
+             !(rec_.goals[i].estimate_error_mm <= rec_.estimate_threshold_mm))
+      why = "goal " + std::to_string(i + 1) + " live estimate error above threshold";
   }
   rec_.failure = why;
   rec_.passed = why.empty();
@@ -293,6 +306,14 @@ FTWIRE_COMMAND("demo", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--initial-b", o->initial_b, "start pose of the second gripper: x y z roll pitch yaw")
       ->expected(6);
   app.add_option("--goals", o->goals, "number of goals (default 2 quick, 4 full)")->check(CLI::Range(1, 50));
+  app.add_option("--max-estimate-error-mm", o->max_estimate_mm,
+                 "also fail when ftwire-shape's live estimate at a goal is off by more (0 = not gated)")
+      ->check(CLI::Range(0.0, 1e3));
+  app.add_flag("--no-fusion", o->no_fusion, "feedback and live shape from the wrench alone (no pose fusion)");
+  app.add_option("--pose-std-mm", o->pose_std_mm, "sigma of the measured gripper pose for the fusion, mm")
+      ->check(CLI::Range(1e-3, 1e3));
+  app.add_option("--pose-std-deg", o->pose_std_deg, "sigma of its rotation, degrees")
+      ->check(CLI::Range(1e-4, 90.0));
   return [o] { return Demo(*o).run(); };
 });
 

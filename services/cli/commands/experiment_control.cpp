@@ -84,7 +84,9 @@ struct ControlOptions {
   double gain = 0.2;                 ///< K
   double tolerance = 0.05;           ///< ε (normalised A metric)
   int samples = 10;                  ///< wrench samples averaged per step
+  int refine_samples = 60;           ///< samples near the goal (ftwire-arm refine_samples; 0 = off)
   int max_steps = 100;               ///< closed-loop step budget of a trial
+  bool no_fusion = false;            ///< feedback from the wrench alone (no pose fusion)
 };
 
 using Pair = control::ExperimentPair;
@@ -165,9 +167,12 @@ void ControlExperiment::run_condition(bool noise, const std::vector<Pair>& pairs
     cfg.arm_noise_model = opt_.noise_model;
     cfg.arm_loaded_model = opt_.arm_model == "loaded";
     cfg.shape_collision_detector = false;
-    char arm[160];
-    std::snprintf(arm, sizeof arm, "{samples: %d, tolerance: %g, gain: %g, max_steps: %d}", opt_.samples,
-                  opt_.tolerance, opt_.gain, opt_.max_steps);
+    char arm[256];
+    std::snprintf(arm, sizeof arm,
+                  "{samples: %d, refine_samples: %d, tolerance: %g, gain: %g, max_steps: %d}", opt_.samples,
+                  opt_.refine_samples > opt_.samples ? opt_.refine_samples : 0, opt_.tolerance, opt_.gain,
+                  opt_.max_steps);
+    cfg.fusion = !opt_.no_fusion;
     cfg.arm_section = arm;
     const auto& w = sys.write_config(cfg);
     sys.connect();
@@ -326,6 +331,8 @@ int ControlExperiment::run() {
                {{"gain", opt_.gain},
                 {"tolerance", opt_.tolerance},
                 {"samples", opt_.samples},
+                {"refine_samples", opt_.refine_samples},
+                {"fusion", !opt_.no_fusion},
                 {"max_steps", opt_.max_steps}}},
               {"arm_noise", {{"position_m", 0.010}, {"rotation_deg", 3.0}, {"model", opt_.noise_model}}},
               {"arm_model", opt_.arm_model},
@@ -377,6 +384,9 @@ FTWIRE_EXPERIMENT("control", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--samples", o->samples, "wrench samples averaged per step")->check(CLI::Range(1, 1000));
   app.add_option("--max-steps", o->max_steps, "closed-loop step budget per trial")
       ->check(CLI::Range(1, 10000));
+  app.add_option("--refine-samples", o->refine_samples, "samples averaged near the goal (0 = off)")
+      ->check(CLI::Range(0, 10000));
+  app.add_flag("--no-fusion", o->no_fusion, "feedback from the wrench alone (no pose fusion)");
   return [o] { return ControlExperiment(*o).run(); };
 });
 

@@ -115,24 +115,26 @@ nlohmann::json to_json(const Record& r) {
                      {"goal_shape", points_json(g.goal_shape)},
                      {"true_shape", points_json(g.true_shape)}});
   }
-  nlohmann::json j = {
-      {"passed", r.passed},
-      {"failure", r.failure},
-      {"preset", r.preset},
-      {"seed", r.seed},
-      {"domain", r.domain},
-      {"quick", r.quick},
-      {"identified",
-       {{"c", r.c_identified},
-        {"L", r.L_identified},
-        {"sigma_c", r.sigma_c},
-        {"sigma_L", r.sigma_L},
-        {"converged", r.converged},
-        {"seconds", r.identify_seconds}}},
-      {"truth", {{"c", r.c_true}, {"L", r.L_true}}},
-      {"goals", goals},
-      {"thresholds", {{"shape_error_mm", r.shape_threshold_mm}, {"parameter_relative", r.param_threshold}}},
-      {"seconds", r.seconds}};
+  nlohmann::json j = {{"passed", r.passed},
+                      {"failure", r.failure},
+                      {"preset", r.preset},
+                      {"seed", r.seed},
+                      {"domain", r.domain},
+                      {"quick", r.quick},
+                      {"identified",
+                       {{"c", r.c_identified},
+                        {"L", r.L_identified},
+                        {"sigma_c", r.sigma_c},
+                        {"sigma_L", r.sigma_L},
+                        {"converged", r.converged},
+                        {"seconds", r.identify_seconds}}},
+                      {"truth", {{"c", r.c_true}, {"L", r.L_true}}},
+                      {"goals", goals},
+                      {"thresholds",
+                       {{"shape_error_mm", r.shape_threshold_mm},
+                        {"estimate_error_mm", r.estimate_threshold_mm},
+                        {"parameter_relative", r.param_threshold}}},
+                      {"seconds", r.seconds}};
   return j;
 }
 

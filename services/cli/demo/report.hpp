@@ -54,6 +54,7 @@ struct Record {
   bool passed = false;
   std::string failure;  ///< why not passed (empty when passed)
   double shape_threshold_mm = 0.0;
+  double estimate_threshold_mm = 0.0;  ///< live estimate error gate at the goals, mm (0 = not gated)
   double param_threshold = 0.0;
 };
 

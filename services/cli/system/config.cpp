@@ -36,6 +36,9 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
     }
     return false;
   };
+  std::ostringstream fusion;
+  fusion << "{enabled: " << (c.fusion ? "true" : "false") << ", pose_std_m: " << c.pose_std_m
+         << ", pose_std_rad: " << c.pose_std_rad << "}";
   std::ostringstream os;
   // ArmState goes out at truth_rate_hz; ftwire-shape's collision test reads its `moving` flag:
   // 50 Hz keeps that flag within 20 ms of the arm (at 20 Hz, up to 50 ms late).
@@ -62,8 +65,8 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
      // The sensor was tared before the wire was grasped (its bias at that time is known).
      << "    tare: {bias: [0.012, -0.008, 0.004, 0.35, -0.22, 0.6]}\n"
      << "    filter: " << kFilter << "\n"
-     << "ftwire-shape:\n  points: 41\n  nominal: {c: [" << w.c.x() << ", " << w.c.y() << ", " << w.c.z()
-     << "], length: " << w.L << "}\n"
+     << "ftwire-shape:\n  points: 41\n  fusion: " << fusion.str() << "\n  nominal: {c: [" << w.c.x() << ", "
+     << w.c.y() << ", " << w.c.z() << "], length: " << w.L << "}\n"
      << (c.gravity_models ? "  backend: loaded\n  line_density_kg_m: " + std::to_string(w.rho_a) + "\n" : "")
      // The collision detector's motion prediction passes through the sensing filter too.
      << (c.shape_collision_detector ? "  collision: {prediction_filter: " + std::string(kFilter) + "}\n"
@@ -81,6 +84,11 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
     arm.pop_back();
     arm += std::string(arm.find_first_not_of("{ ") == std::string::npos ? "" : ", ") +
            "model: loaded, line_density_kg_m: " + std::to_string(w.rho_a) + "}";
+  }
+  if (!arm.empty() && arm.back() == '}') {
+    arm.pop_back();
+    arm += std::string(arm.find_first_not_of("{ ") == std::string::npos ? "" : ", ") +
+           "fusion: " + fusion.str() + "}";
   }
   os << "ftwire-arm: " << arm << "\n";
   if (has("ftwire-plan")) os << "ftwire-plan: " << c.plan_section << "\n";

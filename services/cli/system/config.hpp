@@ -46,6 +46,12 @@ struct SystemConfig {
   bool identify_round = false;
   /// `ftwire-arm:` section as a YAML flow mapping.
   std::string arm_section = "{samples: 10, tolerance: 0.05}";
+  /// Pose–wrench fusion in ftwire-shape and ftwire-arm (control/fused_feedback.hpp): σ of the
+  /// measured gripper pose they assume. The simulated arm reports its pose exactly; what is left
+  /// is the identified model's error (L within ≈ 0.2 %, ≈ 1.5 mm at the tip).
+  bool fusion = true;
+  double pose_std_m = 0.001;
+  double pose_std_rad = 0.005;
   /// `ftwire-plan:` section as a YAML flow mapping (used when ftwire-plan is a service).
   std::string plan_section = "{}";
   std::vector<std::string> services = default_services();

@@ -4,8 +4,12 @@
 // averaged (≥ 50 ms at 100 Hz): the step must stay far below that.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <optional>
+
 #include "ftwire/control/control_law.hpp"
 #include "ftwire/control/forward_model.hpp"
+#include "ftwire/control/fused_feedback.hpp"
 #include "ftwire/control/motion_jacobian.hpp"
 #include "ftwire/control/safety.hpp"
 #include "ftwire/geometry/se3.hpp"
@@ -71,5 +75,35 @@ void BM_MotionJacobianWeightless(benchmark::State& st) { motion_jacobian(st, fal
 void BM_MotionJacobianLoaded(benchmark::State& st) { motion_jacobian(st, true); }
 BENCHMARK(BM_MotionJacobianWeightless)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MotionJacobianLoaded)->Unit(benchmark::kMicrosecond);
+/// One feedback fusion (averaged wrench + measured pose, bias tracker), soft 2 mm wire under its
+/// weight: cold (from the measured wrench, as ftwire-arm after each step) and warm (from the
+/// previous estimate, as ftwire-shape at rest, once per sample).
+void fusion(benchmark::State& st, bool warm) {
+  const sim::Wire w = sim::preset("nitinol-2mm-820");
+  rod::WireParams p;
+  p.c = w.c;
+  p.L = w.L;
+  const Loading load{w.rho_a, Vec3(0.0, 0.0, -sim::kStandardGravity)};
+  const Vec6 a = rod::denormalise(p, (Vec6() << 0.4, 1.2, -0.6, 1.5, -1.0, 0.8).finished());
+  const auto f = evaluate_model(p, load, a, false, false);
+  if (!f.ok) {
+    st.SkipWithError(f.error.c_str());
+    return;
+  }
+  const FusionConfig cfg;
+  const Vec6 measured = a + rod::denormalise(p, Vec6::Constant(0.1));  // noise of 0.1 per axis
+  const Vec6 sd = cfg.sample_std / std::sqrt(10.0);
+  const Mat6 cov = Vec6(sd.cwiseAbs2()).asDiagonal();
+  const auto first = fused_feedback(p, load, cfg, measured, cov, 10, f.tip);
+  const std::optional<Vec6> seed = warm ? std::optional<Vec6>(first.a) : std::nullopt;
+  for (auto _ : st) {
+    BiasTracker bias(cfg.bias_std, cfg.drift_std);
+    benchmark::DoNotOptimize(fused_feedback(p, load, cfg, measured, cov, 10, f.tip, seed, &bias, true));
+  }
+}
+void BM_FusionCold(benchmark::State& st) { fusion(st, false); }
+void BM_FusionWarm(benchmark::State& st) { fusion(st, true); }
+BENCHMARK(BM_FusionCold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FusionWarm)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

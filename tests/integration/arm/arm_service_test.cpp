@@ -215,7 +215,10 @@ std::shared_ptr<dds::Participant> participant() {
 
 std::string write_config(const std::string& arm_section) {
   const std::string path = temp_dir("arm") + "/arm.yaml";
-  std::ofstream(path) << "dds:\n  domain_id: " << domain::kArm << "\nftwire-arm:\n" << arm_section;
+  // The rig's wire states are exact (no noise, no bias): the fusion is told the sensor does not
+  // drift, so its stop rule is the plain ε these tests check.
+  std::ofstream(path) << "dds:\n  domain_id: " << domain::kArm << "\nftwire-arm:\n"
+                      << arm_section << "  fusion: {track_bias: false}\n";
   return path;
 }
 

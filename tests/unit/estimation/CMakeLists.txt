@@ -3,3 +3,9 @@ if(NOT TARGET ftwire_estimation)
 endif()
 ftwire_add_gtest(test_estimation SOURCES test_estimation.cpp test_loaded_backend.cpp
   DEPS ftwire::estimation ftwire::sim Threads::Threads LABELS unit TIMEOUT 60)
+# The shape error metric of `ftwire estimate`, the marker pipeline and the shape-space
+# calibration fit (needs the rod adapter of common/sensing).
+if(TARGET ftwire_sensing_rod)
+  ftwire_add_gtest(test_shape_evaluation SOURCES test_shape_evaluation.cpp test_marker_pipeline.cpp
+    DEPS ftwire::estimation ftwire::sensing_rod LABELS unit TIMEOUT 60)
+endif()

@@ -52,10 +52,24 @@ struct Loading {
 };
 
 struct ControllerConfig {
-  double gain = 0.2;        ///< K in δb = K·J(ã)(a_g − ã); 0 < K < 2 (error × (1 − K) per step)
-  StepLimits limits;        ///< per-step bounds on δb
-  int samples = 5;          ///< n wire-state samples averaged into ã before each step
+  double gain = 0.2;  ///< K in δb = K·J(ã)(a_g − ã); 0 < K < 2 (error × (1 − K) per step)
+  StepLimits limits;  ///< per-step bounds on δb
+  int samples = 5;    ///< n wire-state samples averaged into ã before each step
+  /// > samples: adaptive averaging (wrench_averager.hpp) up to this many samples, stopping once
+  /// the standard error of ã is below target_resolution; 0: exactly `samples`.
+  int max_samples = 0;
+  double target_resolution = 0.0;  ///< adaptive averaging: wanted √trace Σ_ã, normalised metric
+  /// > samples: near the goal (error < 3·max(ε, z·σ along it)) the feedback after a step
+  /// averages this many samples: the noise matters only there, so the soft wire's long averages
+  /// are not paid on the way. 0: always `samples`.
+  int refine_samples = 0;
   double tolerance = 0.02;  ///< ε: success when ‖a_g − ã‖ < ε (normalised A metric)
+  /// The stop rule knows the feedback's covariance: with r the σ of ã along the error a_g − ã
+  /// (normalised metric), the tolerance is max(ε, z·r), since the error is then not told from
+  /// noise; the step chases only the part of the error beyond r (a_g − ã shrunk by r, never past
+  /// ã). Along, not the whole covariance: the pose fixes most directions of a, and the few it
+  /// leaves loose must not stop a controller whose error lies in well-measured ones. 0: plain ε.
+  double resolution_z = 2.0;
   double waypoint_tolerance = 0.1;  ///< path tracking: advance when within this of a waypoint
   int max_steps = 200;              ///< step budget (gripper commands) of one task
   WorkspaceBox workspace;

@@ -16,7 +16,10 @@
 namespace ftwire::control {
 
 enum class Action {
-  kMove,       ///< send `target`, wait for the arm to settle, average feedback, update() again
+  kMove,  ///< send `target`, wait for the arm to settle, average feedback, update() again
+  /// Hold still (no command) and average `samples` more before update() again: the error is
+  /// within what this feedback resolves but above ε, and a longer average may tell it apart.
+  kMeasure,
   kSucceeded,  ///< closed loop: ‖a_g − ã‖ < ε; open loop: every pose executed
   kStopped,    ///< safety stop (reason): hold the current pose
   kFailed,     ///< budget used up or model failure (reason): hold the current pose
@@ -27,18 +30,21 @@ struct Decision {
   Action action = Action::kFailed;
   Pose target = Pose::Identity();  ///< kMove: b_{i+1}, base wire frame (m)
   StopReason reason = StopReason::kNone;
-  std::string detail;           ///< one line (the reason's detail)
+  std::string detail;           ///< one line (the reason's detail; kSucceeded: the precision)
   double error = 0.0;           ///< ‖a_g − ã‖, normalised A metric, final goal
   double waypoint_error = 0.0;  ///< ‖w_k − ã‖ to the current waypoint (= error for kGoal)
   int step = 0;                 ///< commands issued so far, this one included
   int waypoint = 0;             ///< current waypoint index (kTrack), pose index (kOpenLoop)
   double progress = 0.0;        ///< 0..1
+  double tolerance = 0.0;       ///< stop tolerance used, max(ε, z·resolution) (normalised)
+  double resolution = 0.0;      ///< σ of the feedback along the error a_g − ã (normalised)
+  int samples = 0;              ///< kMove, kMeasure: samples to average next (refine_samples near the goal)
   Vec6 twist = Vec6::Zero();    ///< kMove (closed loop): δb_i after limits (rad, m)
   double scale = 1.0;           ///< kMove (closed loop): limit scale applied
 
   /// "<keyword>: <detail>" for a stop or failure, empty otherwise.
   [[nodiscard]] std::string reason_text() const;
-  [[nodiscard]] bool terminal() const { return action != Action::kMove; }
+  [[nodiscard]] bool terminal() const { return action != Action::kMove && action != Action::kMeasure; }
 };
 
 class TaskController {
@@ -55,7 +61,9 @@ class TaskController {
   /// by the feedback (integral action on the wire state) instead of being added again at every
   /// step, as integrating on the measured pose would (a random walk of the arm's errors). After a
   /// terminal decision the task is over (active() false) and update() repeats that decision.
-  Decision update(const Pose& b, const Vec6& a_avg);
+  /// `a_cov`: covariance of a_avg, (N·m, N)² (nothing = unknown: the plain tolerance ε
+  /// applies); see ControllerConfig::resolution_z.
+  Decision update(const Pose& b, const Vec6& a_avg, const std::optional<Mat6>& a_cov = std::nullopt);
 
   [[nodiscard]] bool active() const { return active_; }
   [[nodiscard]] const ControllerConfig& config() const { return effective_; }  ///< with overrides
@@ -67,7 +75,9 @@ class TaskController {
 
  private:
   Decision finish(Decision d);
-  Decision update_closed(const Pose& b, const Vec6& a);
+  Decision update_closed(const Pose& b, const Vec6& a, const std::optional<Mat6>& a_cov);
+  /// σ of the feedback along a_t − ã (normalised metric; 0 without a covariance or at a_t).
+  [[nodiscard]] double sigma_along(const Vec6& a, const Vec6& a_t, const std::optional<Mat6>& a_cov) const;
   Decision update_open(const Pose& b, const Vec6& a);
 
   rod::WireParams model_;
@@ -78,6 +88,7 @@ class TaskController {
   int steps_ = 0;
   std::size_t waypoint_ = 0;
   Pose commanded_ = Pose::Identity();  ///< last commanded pose b_i (base wire frame)
+  int requested_samples_ = 0;          ///< samples asked for the feedback update() gets next
   double initial_error_ = 0.0;
   double waypoint_initial_error_ = 0.0;
   OpenLoopPlan open_loop_;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ftwire/control/config.hpp"
+#include "ftwire/rod/forward.hpp"
 
 namespace ftwire::control {
 
@@ -25,6 +26,10 @@ struct ModelPoint {
   bool stable = false;           ///< no conjugate point on (0, L] (only if asked)
   double conjugate_t = 0.0;      ///< first conjugate point, m (0 if none or not asked)
 };
+
+/// rod::forward options of the controller's model for this loading: 2 points, no
+/// self-intersection test, the weight ρA·g_base as the load when active.
+rod::ForwardOptions model_options(const Loading& load);
 
 /// Γ and, if `jacobian`, J at a; the stability test if `stability` (implies the Jacobian).
 /// Weightless when `load` is inactive (ρA = 0 or g = 0), else the rod under its weight

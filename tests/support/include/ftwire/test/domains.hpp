@@ -21,6 +21,8 @@ inline constexpr int kE2e = 130;                 ///< tests/e2e demo
 inline constexpr int kE2eControl = 131;          ///< tests/e2e experiment control
 inline constexpr int kE2ePlan = 132;             ///< tests/e2e experiment plan (narrow passage)
 inline constexpr int kE2eCalibrate = 133;        ///< tests/e2e calibrate
+inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-compose deployment)
+inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 

@@ -1,0 +1,260 @@
+/// `ftwire estimate`: how right is the shape estimated from the F/T alone? One evaluation for
+/// every shape backend on a recording in the shared/data layout (issue #14, item 1).
+///
+///   ftwire estimate --from CSV --backend analytic|loaded|learned [--model FILE]
+///                   [--calibration FILE] [--wire PRESET | --c c1,c2,c3 --length L]
+///                   [--gravity gx,gy,gz --rho-a X] [--range FIRST:LAST] [--points M] [--out FILE]
+///
+/// Per sample: the recorded wrench w (tau_x..f_z, N·m and N, base wire frame, the sensor output
+/// without ftwire's calibration) → a = calibration(w) (identity without --calibration) → the
+/// backend's centreline (M ≥ 200 points, base wire frame, m) → error = RMS over the sample's
+/// finite markers of the distance from each marker to the closest point of that polyline
+/// (estimation/polyline_distance.hpp). The backends: `analytic` the gravity-free Kirchhoff rod,
+/// `loaded` the rod under its weight ρA·g with g the constant --gravity (m/s², BASE WIRE frame)
+/// and ρA = --rho-a (kg/m), `learned` a learned decoder (not built yet: exit 2).
+///
+/// --range FIRST:LAST keeps the rows whose `sample` index is in [FIRST, LAST] (e.g. 755:942 for
+/// the out-of-sample block of shared/data/nitinol-2mm-820; several ranges: 0:150,302:754). --out writes one
+/// CSV row per sample: sample, ok, error_mm, the calibrated a (a_tau_x..a_f_z), and the estimated points
+/// (e0_x..e<M−1>_z, m, base wire frame; nan when the sample failed).
+///
+/// Output: a human summary on stderr, a line on stderr per failed sample ("sample <i>: why"),
+/// and as the last stdout line exactly
+///   {"samples":n,"failed":k,"median_mm":x,"mean_mm":x,"p90_mm":x,"max_mm":x,"seconds":x}
+/// (n samples in range, k of them failed; statistics over the n − k others, null if none;
+/// p90 by linear interpolation between order statistics). Exit 0 when at least one sample was
+/// estimated, 1 when all failed, 2 on bad input (one line on stderr).
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "commands/wire_options.hpp"
+#include "ftwire/estimation/error_summary.hpp"
+#include "ftwire/estimation/polyline_distance.hpp"
+#include "ftwire/estimation/sample_ranges.hpp"
+#include "ftwire/estimation/shape_backend.hpp"
+#include "ftwire/rod/load.hpp"
+#include "ftwire/sensing/calibration.hpp"
+#include "ftwire/sensing/calibration_procedure.hpp"
+#include "ftwire/sim/presets.hpp"
+
+namespace ftwire::cli {
+namespace {
+
+using wire_options::BadInput;
+using wire_options::parse_list;
+using wire_options::parse_number;
+
+struct Options {
+  std::string from;
+  std::string backend;
+  std::string model_file;
+  std::string calibration;
+  std::string wire_preset;
+  std::string c_text;
+  std::string length_text;
+  std::string gravity_text;
+  std::string rho_a_text;
+  std::string range_text;
+  std::string points_text = "200";
+  std::string out;
+};
+
+rod::WireParams wire_params(const Options& o) {
+  return wire_options::wire_params(o.wire_preset, o.c_text, o.length_text);
+}
+
+/// Number or null for the JSON summary.
+nlohmann::ordered_json number_or_null(bool have, double v) {
+  return have ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+int run(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.from.empty()) throw BadInput("--from CSV is required");
+  if (o.backend.empty()) throw BadInput("--backend is required: analytic, loaded or learned");
+  if (o.backend != "analytic" && o.backend != "loaded" && o.backend != "learned")
+    throw BadInput("--backend: unknown backend '" + o.backend + "' (expected: analytic, loaded, learned)");
+  if (o.backend == "learned") {
+    // LibTorch decoders are another issue: nothing can load a model yet.
+    if (o.model_file.empty()) throw BadInput("--backend learned needs --model FILE (and is not built yet)");
+    if (!std::ifstream(o.model_file)) throw BadInput("--model: cannot read '" + o.model_file + "'");
+    throw BadInput("--backend learned: not built yet in this binary (learned decoders are a later issue)");
+  }
+  if (!o.model_file.empty()) throw BadInput("--model is for --backend learned");
+  const rod::WireParams params = wire_params(o);
+  estimation::SampleRanges range;
+  if (auto e = estimation::SampleRanges::parse(o.range_text, range)) throw BadInput("--range: " + *e);
+  const double points_d = parse_number(o.points_text, "--points");
+  if (std::floor(points_d) != points_d || points_d < 200 || points_d > 100000)
+    throw BadInput("--points: must be an integer in [200, 100000] (got '" + o.points_text + "')");
+
+  estimation::ShapeOptions so;
+  so.points = static_cast<int>(points_d);
+  so.stability = false;  // the shape is what is measured; the stability test costs 5–10× more
+  so.self_intersection = false;
+  if (o.backend == "loaded") {
+    if (o.gravity_text.empty() || o.rho_a_text.empty())
+      throw BadInput(
+          "--backend loaded needs --gravity gx,gy,gz (m/s², base wire frame) and --rho-a X (kg/m)");
+    const auto g = parse_list(o.gravity_text, "--gravity", 3, "components gx,gy,gz (m/s², base wire frame)");
+    so.gravity_base = geometry::Vec3(g[0], g[1], g[2]);
+    so.line_density_kg_m = parse_number(o.rho_a_text, "--rho-a");
+    if (!(so.line_density_kg_m >= 0.0)) throw BadInput("--rho-a: must be >= 0 (kg/m)");
+  } else if (!o.gravity_text.empty() || !o.rho_a_text.empty()) {
+    throw BadInput("--gravity/--rho-a are for --backend loaded");
+  }
+  std::string error;
+  const std::unique_ptr<estimation::ShapeBackend> backend =
+      estimation::make_backend(o.backend, params, so, error);
+  if (!backend) throw BadInput(error);
+
+  std::unique_ptr<sensing::Calibration> calibration;
+  if (!o.calibration.empty()) {
+    calibration = sensing::load_calibration(o.calibration, error);
+    if (!calibration) throw BadInput(error);
+  }
+
+  std::vector<sensing::CalibrationRecord> all;
+  if (auto e = sensing::read_calibration_csv(o.from, all)) throw BadInput(*e);
+  std::vector<sensing::CalibrationRecord> records;
+  for (auto& r : all)
+    if (range.contains(r.index)) records.push_back(std::move(r));
+  if (records.empty())
+    throw BadInput("'" + o.from + "': no data rows" +
+                   (o.range_text.empty() ? "" : " in --range " + o.range_text));
+
+  std::ofstream out;
+  if (!o.out.empty()) {
+    out.open(o.out);
+    if (!out) throw BadInput("--out: cannot write '" + o.out + "'");
+    out << "sample,ok,error_mm,a_tau_x,a_tau_y,a_tau_z,a_f_x,a_f_y,a_f_z";
+    for (int k = 0; k < so.points; ++k) out << ",e" << k << "_x,e" << k << "_y,e" << k << "_z";
+    out << '\n' << std::setprecision(9);
+  }
+
+  std::vector<double> errors_mm;
+  errors_mm.reserve(records.size());
+  std::size_t failed = 0;
+  for (const auto& rec : records) {
+    const geometry::Vec6 a = calibration ? calibration->apply(rec.raw) : rec.raw;
+    std::string why;
+    estimation::ShapeEstimate shape;
+    estimation::MarkerError me;
+    if (!rec.raw.allFinite()) {
+      why = "recorded wrench is not finite";
+    } else if (!a.allFinite()) {
+      why = "calibrated wrench is not finite";
+    } else {
+      shape = backend->estimate(a);
+      if (!shape.ok) {
+        why = "backend: " + shape.error;
+      } else {
+        me = estimation::marker_error(shape.points, rec.markers);
+        if (!me.ok) why = me.error;
+      }
+    }
+    if (!why.empty()) {
+      ++failed;
+      std::cerr << "ftwire estimate: sample " << rec.index << ": " << why << "\n";
+    } else {
+      errors_mm.push_back(1e3 * me.rms_m);
+    }
+    if (out.is_open()) {
+      const bool ok = why.empty();
+      out << rec.index << ',' << (ok ? 1 : 0) << ',';
+      if (ok)
+        out << 1e3 * me.rms_m;
+      else
+        out << "nan";
+      for (int i = 0; i < 6; ++i) out << ',' << a(i);
+      for (int k = 0; k < so.points; ++k) {
+        for (int d = 0; d < 3; ++d) {
+          out << ',';
+          if (ok)
+            out << shape.points[static_cast<std::size_t>(k)](d);
+          else
+            out << "nan";
+        }
+      }
+      out << '\n';
+    }
+  }
+  if (out.is_open()) {
+    out.flush();
+    if (!out) throw BadInput("--out: write to '" + o.out + "' failed");
+  }
+
+  const estimation::ErrorSummary s = estimation::summarise_errors(errors_mm);
+  const bool have = s.count > 0;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ostringstream t;
+  t << "ftwire estimate: backend " << o.backend << " (model " << backend->model()
+    << ", c = " << params.c.transpose() << " N·m², L = " << params.L << " m";
+  if (o.backend == "loaded")
+    t << ", rho_a = " << so.line_density_kg_m << " kg/m, g_base = " << so.gravity_base.transpose() << " m/s²";
+  t << "), calibration " << (o.calibration.empty() ? "none" : o.calibration) << ", " << records.size()
+    << " samples from " << o.from << (o.range_text.empty() ? "" : " [" + o.range_text + "]") << ", " << failed
+    << " failed\n";
+  if (have)
+    t << std::fixed << std::setprecision(2) << "  marker RMS error (mm): median " << s.median << ", mean "
+      << s.mean << ", p90 " << s.p90 << ", max " << s.max << "\n";
+  std::cerr << t.str();
+
+  nlohmann::ordered_json j;
+  j["samples"] = records.size();
+  j["failed"] = failed;
+  j["median_mm"] = number_or_null(have, s.median);
+  j["mean_mm"] = number_or_null(have, s.mean);
+  j["p90_mm"] = number_or_null(have, s.p90);
+  j["max_mm"] = number_or_null(have, s.max);
+  j["seconds"] = seconds;
+  std::cout << j.dump() << std::endl;
+  return have ? 0 : 1;
+}
+
+std::function<int()> setup_estimate(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  app.description(
+      "shape from the recorded F/T alone against the recorded markers: RMS marker-to-centreline error per "
+      "sample (shared/data layout)");
+  app.add_option("--from", o->from, "recording CSV (sample, tau_x..f_z in the base wire frame, m<k>_x/y/z)");
+  app.add_option("--backend", o->backend,
+                 "shape backend: analytic (gravity-free), loaded (with weight), learned");
+  app.add_option("--model", o->model_file, "learned backend: model file");
+  app.add_option("--calibration", o->calibration, "calibration file (ftwire calibrate); default none");
+  app.add_option("--wire", o->wire_preset, "wire model preset (c, L), e.g. nitinol-2mm-820");
+  app.add_option("--c", o->c_text, "wire stiffness c1,c2,c3 (N·m²)");
+  app.add_option("--length", o->length_text, "wire length L (m)");
+  app.add_option("--gravity", o->gravity_text, "loaded: gravity gx,gy,gz in the base wire frame (m/s²)");
+  app.add_option("--rho-a", o->rho_a_text, "loaded: line density of the wire (kg/m)");
+  app.add_option("--range", o->range_text,
+                 "only samples with index in FIRST:LAST (inclusive; several: A:B,C:D)");
+  app.add_option("--points", o->points_text,
+                 "centreline points of the estimated shape (>= 200, default 200)");
+  app.add_option("--out", o->out, "per-sample CSV: sample, ok, error_mm, calibrated a, estimated points");
+  return [o]() -> int {
+    try {
+      return run(*o);
+    } catch (const BadInput& e) {
+      std::cerr << "ftwire estimate: " << e.what() << "\n";
+      return 2;
+    }
+  };
+}
+
+}  // namespace
+
+FTWIRE_COMMAND("estimate", setup_estimate);
+
+}  // namespace ftwire::cli
