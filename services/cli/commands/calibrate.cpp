@@ -60,6 +60,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "commands/wire_options.hpp"
 #include "ftwire/rod/shape_fit.hpp"
 #include "ftwire/sensing/calibration.hpp"
 #include "ftwire/sensing/calibration_fit.hpp"
@@ -75,10 +76,8 @@ namespace {
 
 using nlohmann::json;
 
-/// Bad input: one line, exit code 2.
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using wire_options::BadInput;
+using wire_options::parse_number;
 
 struct Options {
   std::string sim_preset;
@@ -101,19 +100,6 @@ struct Options {
   bool drift = false;
   bool ordered = false;
 };
-
-double parse_number(const std::string& s, const char* option) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty() || !std::isfinite(v))
-    throw BadInput(std::string(option) + ": not a number ('" + s + "')");
-  return v;
-}
 
 long parse_int(const std::string& s, const char* option, long lo, long hi) {
   const double v = parse_number(s, option);
