@@ -1,6 +1,8 @@
 # ftwire::estimation — shape estimation backends behind one interface (analytic Kirchhoff model
 # now, the learned SnCAE decoder later), the WireState flag encoding shared by producers and
-# consumers, and a latest-value mailbox. No DDS: services/shape_estimation wires it to topics.
+# consumers, a latest-value mailbox, the pose–wrench fusion (MAP wire state from the averaged
+# wrench and the measured gripper pose), and the evaluation against markers (polyline distance,
+# error summary, sample ranges, marker pipeline). No DDS: services/shape_estimation wires it to topics.
 # Needs common/rod (weightless and loaded model), which is added after this folder (alphabetical
 # order): test the skip list.
 if("rod" IN_LIST FTWIRE_SKIP_PARTS)
