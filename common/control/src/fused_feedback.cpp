@@ -24,7 +24,6 @@ Feedback fused_feedback(const rod::WireParams& p, const Loading& load, const Fus
   Feedback f;
   const Vec6 corrected = bias != nullptr ? Vec6(a_avg - bias->bias()) : a_avg;
   f.a = corrected;
-  f.estimate = corrected;
   const double n = std::max(1, samples);
   // The variances only: cross-covariances from 5–20 samples are mostly noise and leave the matrix
   // rank deficient (n − 1 < 6). Each σ is floored at 1 % of the sensor's per-sample σ over √n, so
@@ -56,7 +55,6 @@ Feedback fused_feedback(const rod::WireParams& p, const Loading& load, const Fus
     return f;
   }
   f.ok = true;
-  f.estimate = r.a;
   f.chi2 = r.chi2;
   f.consistent = r.consistent;
   if (!r.consistent) return f;  // contact or model error: the wrench as measured shows it

@@ -111,32 +111,8 @@ long parse_int(const std::string& s, const char* option, long lo, long hi) {
 
 /// `rho_a` (kg/m): the model preset's line density, nothing without a preset.
 rod::WireParams model_params(const Options& o, std::optional<double>* rho_a = nullptr) {
-  rod::WireParams p;
   const std::string preset = !o.model_preset.empty() ? o.model_preset : o.sim_preset;
-  if (!preset.empty()) {
-    try {
-      const sim::Wire w = sim::preset(preset);
-      p.c = w.c;
-      p.L = w.L;
-      p.radius = w.radius;
-      if (rho_a != nullptr) *rho_a = w.rho_a;
-    } catch (const std::invalid_argument& e) {
-      throw BadInput(e.what());
-    }
-  } else if (o.c_text.empty() || o.length_text.empty()) {
-    throw BadInput("--from needs the wire model: --model PRESET or --c c1,c2,c3 and --length L");
-  }
-  if (!o.c_text.empty()) {
-    std::stringstream ss(o.c_text);
-    std::string cell;
-    std::vector<double> c;
-    while (std::getline(ss, cell, ',')) c.push_back(parse_number(cell, "--c"));
-    if (c.size() != 3) throw BadInput("--c: expected 3 comma-separated stiffnesses c1,c2,c3 (N·m²)");
-    p.c = geometry::Vec3(c[0], c[1], c[2]);
-  }
-  if (!o.length_text.empty()) p.L = parse_number(o.length_text, "--length");
-  if (auto e = p.validate()) throw BadInput("wire model: " + *e);
-  return p;
+  return wire_options::wire_params(preset, o.c_text, o.length_text, rho_a, "--model");
 }
 
 /// Writes records in the --from layout (markers padded with nan), plus the simulator's true

@@ -3,6 +3,7 @@
 /// (`ftwire estimate`, `ftwire calibrate-shape`): numbers, comma lists and the wire model from
 /// --wire PRESET or --c c1,c2,c3 --length L. Every problem is a BadInput (one line, exit 2).
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -54,9 +55,11 @@ inline int parse_int(const std::string& s, const char* option, int lo, int hi) {
 }
 
 /// The wire model: a simulator preset (c, L, radius), overridden by --c (N·m²) and --length (m)
-/// where given; both of those without a preset.
+/// where given; both of those without a preset. `rho_a` (kg/m): the preset's line density, left
+/// alone without a preset. `preset_option` names the preset's option in the message.
 inline rod::WireParams wire_params(const std::string& preset, const std::string& c_text,
-                                   const std::string& length_text) {
+                                   const std::string& length_text, std::optional<double>* rho_a = nullptr,
+                                   const char* preset_option = "--wire") {
   rod::WireParams p;
   if (!preset.empty()) {
     try {
@@ -64,11 +67,13 @@ inline rod::WireParams wire_params(const std::string& preset, const std::string&
       p.c = w.c;
       p.L = w.L;
       p.radius = w.radius;
+      if (rho_a != nullptr) *rho_a = w.rho_a;
     } catch (const std::invalid_argument& e) {
       throw BadInput(e.what());
     }
   } else if (c_text.empty() || length_text.empty()) {
-    throw BadInput("the wire model is needed: --wire PRESET or --c c1,c2,c3 and --length L");
+    throw BadInput(std::string("the wire model is needed: ") + preset_option +
+                   " PRESET or --c c1,c2,c3 and --length L");
   }
   if (!c_text.empty()) {
     const auto c = parse_list(c_text, "--c", 3, "stiffnesses c1,c2,c3 (N·m²)");

@@ -34,11 +34,8 @@ struct FusionConfig {
 
 struct Feedback {
   bool ok = false;
-  std::string error;      ///< one line when !ok (then `a` is ã itself)
-  Vec6 a = Vec6::Zero();  ///< feedback wire state, N·m and N, base wire frame
-  /// The fusion's estimate whenever it ran (= `a` when consistent): for a shape estimate that
-  /// must not jump to the noisy wrench when the two disagree (a monitor must then use ã).
-  Vec6 estimate = Vec6::Zero();
+  std::string error;               ///< one line when !ok (then `a` is ã itself)
+  Vec6 a = Vec6::Zero();           ///< feedback wire state, N·m and N, base wire frame
   Mat6 covariance = Mat6::Zero();  ///< covariance of `a`, (N·m, N)²
   double resolution = 0.0;         ///< √trace of that covariance, normalised metric
   bool fused = false;              ///< the pose was used
