@@ -25,5 +25,6 @@ inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-
 inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
+inline constexpr int kSoak = 170;                ///< tests/soak (sensing → shape at 1 kHz, RSS and latency)
 
 }  // namespace ftwire::test::domain
