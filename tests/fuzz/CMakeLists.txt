@@ -1,6 +1,8 @@
 # Fuzz harnesses for the parsers that take outside input (README.md here): the JSON-lines
 # requests of `ftwire model` / `ftwire sim` (fuzz_json_lines), the YAML configuration loader
-# (fuzz_config) and the Net F/T RDT datagram path (fuzz_rdt). Each harness is one
+# (fuzz_config), the Net F/T RDT datagram path (fuzz_rdt), the recording and samples CSV readers
+# (fuzz_recording_csv, fuzz_samples_csv), calibration files (fuzz_calibration) and scene files
+# (fuzz_scene). Each harness is one
 # LLVMFuzzerTestOneInput with a seed corpus in corpus/<x>/ (x = name without fuzz_).
 #
 # FTWIRE_FUZZ=OFF (default, any compiler): each harness is linked with replay_main.cpp into a
@@ -24,7 +26,7 @@ if(FTWIRE_FUZZ)
   # coverage hooks in Eigen's unrolled loops made them 20-100x slower (one cold `sim equilibrium`
   # solve: 2 s -> 197 s), which starves the fuzzer.
   option(FTWIRE_FUZZ_SANITIZE_MODELS "FTWIRE_FUZZ: sanitizers in geometry, rod and sim too (slow)" OFF)
-  set(fuzz_libs config sensing)
+  set(fuzz_libs config sensing identification collision)
   if(FTWIRE_FUZZ_SANITIZE_MODELS)
     list(APPEND fuzz_libs geometry rod sim)
   endif()
@@ -72,6 +74,14 @@ if(TARGET ftwire_config)
 endif()
 if(TARGET ftwire_sensing)
   ftwire_add_fuzzer(fuzz_rdt SOURCES fuzz_rdt.cpp DEPS ftwire::sensing)
+  ftwire_add_fuzzer(fuzz_recording_csv SOURCES fuzz_recording_csv.cpp DEPS ftwire::sensing)
+  ftwire_add_fuzzer(fuzz_calibration SOURCES fuzz_calibration.cpp DEPS ftwire::sensing)
+endif()
+if(TARGET ftwire_identification)
+  ftwire_add_fuzzer(fuzz_samples_csv SOURCES fuzz_samples_csv.cpp DEPS ftwire::identification)
+endif()
+if(TARGET ftwire_collision)
+  ftwire_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp DEPS ftwire::collision)
 endif()
 
 # Regression through the real executable: bytes that are not UTF-8, then a good line.

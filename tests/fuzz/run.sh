@@ -5,7 +5,8 @@
 #
 #   tests/fuzz/run.sh [-t SECONDS] [-j JOBS] [-b BUILD_DIR] [HARNESS...]
 #
-# HARNESS: json_lines, config, rdt (default: all). SECONDS per harness (default 60). BUILD_DIR
+# HARNESS: json_lines, config, rdt, samples_csv, recording_csv, calibration, scene (default:
+# all). SECONDS per harness (default 60). BUILD_DIR
 # default build/fuzz. New inputs go to BUILD_DIR/fuzz-work/<harness>/ (the checked-in seeds in
 # tests/fuzz/corpus/<harness>/ are read, never written); a crash, timeout (> 10 s) or OOM leaves
 # its input in BUILD_DIR/fuzz-artifacts/<harness>/ — minimise it (fuzz_<harness>
@@ -27,7 +28,7 @@ while getopts "t:j:b:h" o; do
 done
 shift $((OPTIND - 1))
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_lines config rdt)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(json_lines config rdt samples_csv recording_csv calibration scene)
 
 command -v clang++ >/dev/null || { echo "run.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)"; exit 2; }
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \

@@ -156,3 +156,66 @@ write("rdt", "extremes",
       dgrams(record(1, 0, (2**31 - 1, -2**31, 0, 2**31 - 1, -2**31, 1)), record(2, 0xFFFFFFFF),
              record(3), record(0x70000000), b"", bytes(2100)))
 write("rdt", "request", struct.pack(">HHI", 0x1234, 2, 0))
+
+# ---------------------------------------------------------------- samples_csv (identification)
+SAMPLES_HEADER = "t,tau_x,tau_y,tau_z,f_x,f_y,f_z,b_px,b_py,b_pz,b_qx,b_qy,b_qz,b_qw\n"
+write("samples_csv", "good",
+      SAMPLES_HEADER + "".join(f"{0.02 * k},0.01,-0.02,0.03,{0.1 * k},-0.4,0.3,0.6,0.1,-0.05,0,0,0.0998,0.995\n"
+                               for k in range(5)))
+write("samples_csv", "crlf-comments",
+      "# recorded by ftwire record\r\n" + SAMPLES_HEADER.replace("\n", "\r\n") +
+      "0,0,0,0,0,0,0,0.5,0,0,0,0,0,1\r\n\r\n0.1,1e-3,2e-3,3e-3,-1,2,-3,0.5,0.01,0,0.7071068,0,0,0.7071068\r\n")
+write("samples_csv", "errors",
+      SAMPLES_HEADER + "0,0,0,0,0,0,0,0.5,0,0,0,0,0,1\n0.1,nan,0,0,0,0,0,0.5,0,0,0,0,0,1\n"
+      "0.05,0,0,0,0,0,0,0.5,0,0,0,0,0,1\n0.2,0,0,0,0,0,0,0.5,0,0,0,0,0,2\n0.3,1,2\n")
+write("samples_csv", "header-only", SAMPLES_HEADER)
+write("samples_csv", "wrong-header", "t,a,b\n1,2,3\n")
+
+# ---------------------------------------------------------------- recording_csv (shared/data layout)
+REC_HEADER = "sample,tau_x,tau_y,tau_z,f_x,f_y,f_z," + ",".join(f"m{k}_x,m{k}_y,m{k}_z" for k in range(3)) + "\n"
+write("recording_csv", "good",
+      REC_HEADER + "".join(f"{k},-0.067,-0.141,-0.41,-3.38,-0.67,3.0,0,0,0,0.064,-0.02,-0.009,0.118,-0.067,-0.038\n"
+                           for k in range(4)))
+write("recording_csv", "missing-markers",
+      REC_HEADER + "0,0,0,0,0,0,0,0,0,0,nan,nan,nan,0.1,0.2,0.3\n1,0,0,0,0,0,0,0,0,0,,,,0.1,0.2,0.3\n")
+write("recording_csv", "torn-row", REC_HEADER + "0,0,0,0,0,0,0,0,0,0,0.1,0.1,0.1,0.2,0.2,0.2\n1,0,0,0,0.5")
+write("recording_csv", "extra-columns",
+      "sample,t,tau_x,tau_y,tau_z,f_x,f_y,f_z,b_px,m0_x,m0_y,m0_z,p0_x\n3,0.1,0,0,0,1,2,3,0.5,0,0,0,0\n")
+write("recording_csv", "bad-numbers", REC_HEADER + "0,inf,0,0,0,0,0,0,0,0,1e999,0,0,0x10,0,0\n")
+
+# ---------------------------------------------------------------- calibration (JSON files)
+I6 = [[1.0 if i == j else 0.0 for j in range(6)] for i in range(6)]
+LIN = {"format": "ftwire-calibration", "version": 1, "type": "linear", "frame": "wire",
+       "units": "N·m, N (torque first)", "gain": I6, "offset": [0.01, 0, 0, -0.2, 0.1, 0],
+       "residual_rms": [0.001] * 6, "samples": 100}
+write("calibration", "linear", json.dumps(LIN))
+QUAD = dict(LIN, type="quadratic", quadratic=[[0.001 * (i + j) for j in range(21)] for i in range(6)])
+write("calibration", "quadratic", json.dumps(QUAD))
+write("calibration", "errors-type", json.dumps(dict(LIN, type="cubic")))
+write("calibration", "errors-shape", json.dumps(dict(LIN, gain=I6[:5])))
+write("calibration", "not-json", "{\"format\": \"ftwire-calibration\", ")
+
+# ---------------------------------------------------------------- scene (YAML files)
+write("scene", "example", """name: example
+obstacles:
+  - name: post
+    type: box
+    size: [0.05, 0.05, 0.4]
+    position: [0.4, 0.1, 0.0]
+    rpy: [0, 0, 0]
+  - {name: pole, type: cylinder, radius: 0.02, length: 0.5, position: [0.3, -0.1, 0]}
+  - {name: ball, type: sphere, radius: 0.03, position: [0.5, 0, 0.2], quaternion: [0.7071068, 0, 0.7071068, 0]}
+grippers:
+  - {name: base_fingers, attach: base, type: box, size: [0.04, 0.06, 0.02], position: [-0.02, 0, 0]}
+problem: {start: [0, 0, 0, 0, 0, 0]}
+""")
+write("scene", "errors", """name: bad
+obstacles:
+  - {name: cube, type: cube, size: [1, 1, 1]}
+  - {name: neg, type: box, size: [-1, 1, 1], position: [0, 0]}
+  - {name: typo, type: sphere, radius: 0.1, positon: [0, 0, 0]}
+""")
+write("scene", "half-size", "obstacles:\n  - {name: h, type: box, half_size: [0.1, 0.2, 0.3], position: [1, 2, 3]}\n")
+for name in ("narrow_passage", "open"):  # the shipped scenes
+    with open(os.path.join(HERE, "..", "..", "..", "deploy", "scenes", name + ".yaml")) as f:
+        write("scene", name.replace("_", "-"), f.read())
