@@ -3,4 +3,4 @@
 ftwire_add_library(collision
   SOURCES src/scene.cpp src/checker.cpp
   DEPS ftwire::geometry Eigen3::Eigen
-  PRIVATE_DEPS fcl yaml-cpp)
+  PRIVATE_DEPS fcl yaml-cpp ftwire::text)

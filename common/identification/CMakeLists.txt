@@ -23,7 +23,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../rod/CMakeLists.txt)
       src/status.cpp
       src/uncertainty.cpp
     DEPS ftwire::rod ftwire::random ftwire::geometry Eigen3::Eigen
-    PRIVATE_DEPS nlohmann_json::nlohmann_json)
+    PRIVATE_DEPS nlohmann_json::nlohmann_json ftwire::text)
 else()
   message(STATUS "ftwire: identification skipped (ftwire::rod not available yet)")
 endif()

@@ -7,7 +7,12 @@
 #include <set>
 #include <sstream>
 
+#include "ftwire/text/one_line.hpp"
+
 namespace ftwire::collision {
+
+SceneError::SceneError(const std::string& what) : std::runtime_error(text::one_line(what)) {}
+
 namespace {
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }

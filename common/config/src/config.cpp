@@ -9,34 +9,12 @@
 #include <sstream>
 #include <vector>
 
+#include "ftwire/text/one_line.hpp"
+
 namespace ftwire::config {
 namespace {
 
-/// `s` on one line: control characters as escapes (\n, \r, \t, \xNN), so that an error
-/// message stays one line whatever the file holds (values quoted from block scalars, keys with
-/// newlines, file names).
-std::string one_line(const std::string& s) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  out.reserve(s.size());
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7f) {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xfu];
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
+using text::one_line;
 
 ConfigError file_error(const std::string& file, const std::string& what) {
   return ConfigError(one_line("config error: " + file + ": " + what));

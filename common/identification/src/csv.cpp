@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "ftwire/text/one_line.hpp"
+
 namespace ftwire::identification {
 namespace {
 
@@ -43,7 +45,7 @@ CsvReadResult read_samples_csv(std::istream& in, const std::string& source) {
   CsvReadResult res;
   auto fail = [&](int line, const std::string& why) {
     res.ok = false;
-    res.error = source + ":" + std::to_string(line) + ": " + why;
+    res.error = text::one_line(source + ":" + std::to_string(line) + ": " + why);
     res.samples.clear();
     return res;
   };

@@ -74,9 +74,10 @@ struct Scene {
 
 /// Thrown by load_scene/parse_scene: a one-line message "<source>: <what>" (with the YAML line
 /// where known), e.g. "narrow.yaml:7: obstacle 1 ('left'): unknown type 'cube'".
+/// Control characters of the input quoted in the message (ftwire::text::one_line) keep it one line.
 class SceneError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SceneError(const std::string& what);
 };
 
 /// Loads a scene from a YAML file (format: deploy/scenes/README or the example below).
