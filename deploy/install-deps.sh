@@ -7,7 +7,8 @@
 #        deploy/install-deps.sh --list [GROUP ...]   print the packages, install nothing
 # groups:
 #   build   compiler, CMake, Fast DDS, fastddsgen, the libraries the services link
-#           (what docker/Dockerfile's build stage installs; also fast-discovery-server)
+#           (what docker/Dockerfile's build stage installs; also fast-discovery-server; openssl
+#           for deploy/security/make-pki.sh)
 #   torch   LibTorch (FTWIRE_WITH_TORCH=ON; nothing links it today)
 #   lint    clang-format, clang-tidy
 #   test    GoogleTest, Google Benchmark
@@ -20,7 +21,8 @@ declare -A GROUPS_PKGS=(
            libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
            libeigen3-dev libsundials-dev libompl-dev libfcl-dev libccd-dev
            libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
-           libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev"
+           libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+           openssl"
   [torch]="libtorch-dev"
   [lint]="clang-format clang-tidy"
   [test]="libgtest-dev libgmock-dev libbenchmark-dev"

@@ -41,3 +41,7 @@ target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BI
 install(TARGETS ftwire RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/dds/ DESTINATION share/ftwire/dds FILES_MATCHING PATTERN "*.xml")
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/scenes/ DESTINATION share/ftwire/scenes FILES_MATCHING PATTERN "*.yaml")
+# `ftwire demo --secure` without a folder runs deploy/security/make-pki.sh (installed beside the
+# profiles, or from the source tree).
+target_compile_definitions(ftwire PRIVATE FTWIRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/deploy/security/make-pki.sh DESTINATION share/ftwire/security)

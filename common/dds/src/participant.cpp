@@ -36,17 +36,7 @@ std::optional<std::string> ParticipantConfig::validate() const {
       }
     }
   }
-  if (security.enabled) {
-    const std::vector<std::pair<const char*, const std::string*>> files = {
-        {"identity_ca", &security.identity_ca}, {"identity_certificate", &security.identity_certificate},
-        {"private_key", &security.private_key}, {"permissions_ca", &security.permissions_ca},
-        {"governance", &security.governance},   {"permissions", &security.permissions}};
-    for (const auto& [key, path] : files) {
-      if (path->empty() || !std::filesystem::exists(*path)) {
-        return std::string("security.") + key + " file '" + *path + "' does not exist";
-      }
-    }
-  }
+  if (auto bad = security.validate()) return bad;
   return std::nullopt;
 }
 
@@ -55,23 +45,25 @@ namespace xml = eprosima::fastrtps::xmlparser;
 
 constexpr const char* kProfilesEnv = "FASTRTPS_DEFAULT_PROFILES_FILE";
 
-/// Fast DDS's XML parser reports what is wrong with a profiles file (a syntax error, a
-/// transport_id or profile name that another file already defined, which Fast DDS then skips)
-/// only through its log; its return codes often say nothing. This consumer, registered once,
-/// collects the parser's errors while profiles are being loaded.
-class XmlParserErrors : public eprosima::fastdds::dds::LogConsumer {
+/// Fast DDS reports what is wrong with a profiles file (a syntax error, a transport_id or
+/// profile name that another file already defined, which Fast DDS then skips) or with the
+/// security files (a signature that does not verify, a certificate from another CA) only
+/// through its log; its return codes say nothing. This consumer, registered once, collects the
+/// errors of one log category (prefix "XML", "SECURITY") while a participant is being made.
+class FastDdsErrors : public eprosima::fastdds::dds::LogConsumer {
  public:
-  static XmlParserErrors& instance() {
-    static XmlParserErrors* self = [] {
-      auto owned = std::make_unique<XmlParserErrors>();
-      XmlParserErrors* raw = owned.get();
+  static FastDdsErrors& instance() {
+    static FastDdsErrors* self = [] {
+      auto owned = std::make_unique<FastDdsErrors>();
+      FastDdsErrors* raw = owned.get();
       eprosima::fastdds::dds::Log::RegisterConsumer(std::move(owned));  // Fast DDS owns it
       return raw;
     }();
     return *self;
   }
-  void begin() {
+  void begin(std::string category_prefix) {
     std::lock_guard lock(mutex_);
+    prefix_ = std::move(category_prefix);
     capturing_ = true;
     errors_.clear();
   }
@@ -84,17 +76,18 @@ class XmlParserErrors : public eprosima::fastdds::dds::LogConsumer {
     return errors_.front();
   }
   void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    if (entry.kind != eprosima::fastdds::dds::Log::Error) return;
     const std::string category = entry.context.category != nullptr ? entry.context.category : "";
-    if (entry.kind != eprosima::fastdds::dds::Log::Error || category.rfind("XML", 0) != 0) return;
     std::string message = entry.message;
     for (char& c : message) c = (c == '\n' || c == '\r') ? ' ' : c;
     std::lock_guard lock(mutex_);
-    if (capturing_) errors_.push_back(message);
+    if (capturing_ && category.rfind(prefix_, 0) == 0) errors_.push_back(message);
   }
 
  private:
   std::mutex mutex_;
   bool capturing_ = false;
+  std::string prefix_;
   std::vector<std::string> errors_;
 };
 
@@ -114,8 +107,8 @@ bool load_profiles_file(const std::string& path, const std::string& shown, std::
     *error = what + " does not exist";
     return false;
   }
-  auto& log = XmlParserErrors::instance();
-  log.begin();
+  auto& log = FastDdsErrors::instance();
+  log.begin("XML");
   const auto ret = xml::XMLProfileManager::loadXMLFile(path);
   const auto logged = log.end();
   if (ret == xml::XMLP_ret::XML_OK && !logged) return true;
@@ -147,8 +140,8 @@ bool profile_qos(const std::string& profiles_file, fd::DomainParticipantQos& qos
     *error = "Fast DDS profiles file " + env_shown + " does not exist";
     return false;
   }
-  auto& log = XmlParserErrors::instance();
-  log.begin();
+  auto& log = FastDdsErrors::instance();
+  log.begin("XML");
   factory->load_profiles();  // once per process: the environment's file, ./DEFAULT_FASTRTPS_PROFILES.xml
   const auto startup_error = log.end();
   // Fast DDS goes on after a failed FASTRTPS_DEFAULT_PROFILES_FILE: load it again (a file that
@@ -229,6 +222,9 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
     *error = *bad;
     return nullptr;
   }
+  // One participant at a time: the log capture of the profiles and security errors is process-wide.
+  static std::mutex create_mutex;
+  std::lock_guard create_lock(create_mutex);
   auto* factory = fd::DomainParticipantFactory::get_instance();
   // The profiles first (transports, whitelists, discovery); what the configuration sets in code
   // (name, discovery servers, security properties) goes on top and leaves the transports alone.
@@ -241,10 +237,16 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
   if (config.security.enabled) add_security(config.security, qos);
 
   std::shared_ptr<Participant> self(new Participant(config));
+  auto& log = FastDdsErrors::instance();
+  log.begin("SECURITY");
   self->participant_ = factory->create_participant(static_cast<fd::DomainId_t>(config.domain_id), qos);
+  const auto security_error = log.end();
   if (self->participant_ == nullptr) {
-    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id) +
-             (config.security.enabled ? " (check the security files)" : "");
+    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
+    if (config.security.enabled) {
+      *error += ": DDS Security refused the files of identity '" + config.security.identity_certificate +
+                "': " + security_error.value_or("no reason given by Fast DDS");
+    }
     return nullptr;
   }
   self->publisher_ = self->participant_->create_publisher(fd::PUBLISHER_QOS_DEFAULT);

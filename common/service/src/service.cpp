@@ -18,16 +18,24 @@ dds::ParticipantConfig participant_config(const config::Config& s, const std::st
   pc.profiles_file = s.get<std::string>("profiles_file", "");
   pc.discovery_server = s.get<std::string>("discovery_server", "");
   const auto sec = s.section("security");
-  sec.allow_only({"enabled", "identity_ca", "identity_certificate", "private_key", "permissions_ca",
-                  "governance", "permissions"});
-  pc.security.enabled = sec.get<bool>("enabled", false);
+  sec.allow_only({"enabled", "dir", "identity", "identity_ca", "identity_certificate", "private_key",
+                  "permissions_ca", "governance", "permissions"});
+  // `dir` (a make-pki.sh folder) gives every file of `identity` (default: the service's name);
+  // a key set explicitly wins over the folder's file. With `dir`, security is on unless
+  // `enabled: false`.
+  const auto dir = sec.get<std::string>("dir", "");
+  pc.security.enabled = sec.get<bool>("enabled", !dir.empty());
   if (pc.security.enabled) {
-    pc.security.identity_ca = sec.required<std::string>("identity_ca");
-    pc.security.identity_certificate = sec.required<std::string>("identity_certificate");
-    pc.security.private_key = sec.required<std::string>("private_key");
-    pc.security.permissions_ca = sec.required<std::string>("permissions_ca");
-    pc.security.governance = sec.required<std::string>("governance");
-    pc.security.permissions = sec.required<std::string>("permissions");
+    if (!dir.empty()) pc.security = dds::security_from_dir(dir, sec.get<std::string>("identity", name));
+    const auto file = [&](const char* key, std::string& field) {
+      field = dir.empty() ? sec.required<std::string>(key) : sec.get<std::string>(key, field);
+    };
+    file("identity_ca", pc.security.identity_ca);
+    file("identity_certificate", pc.security.identity_certificate);
+    file("private_key", pc.security.private_key);
+    file("permissions_ca", pc.security.permissions_ca);
+    file("governance", pc.security.governance);
+    file("permissions", pc.security.permissions);
   }
   if (auto bad = pc.validate()) throw s.error("", *bad);
   return pc;
@@ -41,10 +49,14 @@ int run_service(Service& service, int argc, char** argv) {
   int domain = -1;
   std::string log_level = "info";
   std::string discovery;
+  std::string secure;
   app.add_option("-c,--config", config_file, "YAML configuration file (sections: dds, " + name + ")");
   app.add_option("-d,--domain", domain, "DDS domain id (overrides dds.domain_id)")->check(CLI::Range(0, 232));
   app.add_option("--discovery-server", discovery,
                  "discovery server host:port (overrides dds.discovery_server)");
+  app.add_option("--secure", secure,
+                 "DDS Security with this service's identity in a deploy/security/make-pki.sh folder "
+                 "(overrides dds.security)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   service.add_options(app);
   try {
@@ -76,6 +88,7 @@ int run_service(Service& service, int argc, char** argv) {
     pc = participant_config(root.section("dds"), name);
     if (domain >= 0) pc.domain_id = domain;
     if (!discovery.empty()) pc.discovery_server = discovery;
+    if (!secure.empty()) pc.security = dds::security_from_dir(secure, name);
     if (auto bad = pc.validate()) throw config::ConfigError("config error: " + *bad);
     section = root.section(name);
     service.configure(section);

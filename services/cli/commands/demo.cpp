@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -24,6 +25,7 @@
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/rod/shooting.hpp"
 #include "ftwire/sim/world.hpp"
+#include "system/pki.hpp"
 #include "system/shape_error.hpp"
 #include "system/system.hpp"
 
@@ -58,6 +60,10 @@ struct DemoOptions {
   double pose_std_mm = 1.0;       ///< σ of the measured gripper pose assumed by the fusion, mm
   double pose_std_deg = 0.29;     ///< its rotation σ, degrees (0.005 rad)
   double max_estimate_mm = 0.0;   ///< pass gate on ftwire-shape's live estimate at the goals (0 = none)
+  /// DDS Security: every process with its own identity from `pki_dir` (a make-pki.sh folder;
+  /// empty: a fresh PKI in a temporary folder, deleted at the end).
+  bool secure = false;
+  std::string pki_dir;
 };
 
 class Demo {
@@ -192,7 +198,20 @@ int Demo::run() {
   rec_.estimate_threshold_mm = opt_.max_estimate_mm;
   rec_.param_threshold = 0.10;
   std::string failure;
+  std::string temp_pki;  // made here, deleted at the end (it holds private keys)
   try {
+    if (opt_.secure) {
+      std::string pki = opt_.pki_dir;
+      if (pki.empty()) {
+        temp_pki = process::temp_dir("pki");
+        pki = temp_pki + "/pki";
+        system::make_pki(pki);
+      }
+      sys_.use_security(pki);
+      sys_.say("DDS Security on: every process authenticates with its own identity from " +
+               sys_.security_dir());
+    }
+    rec_.secure = opt_.secure;
     sys_.open_domain(opt_.domain);
     rec_.domain = sys_.domain();
     system::SystemConfig cfg;
@@ -235,6 +254,10 @@ int Demo::run() {
   // Release DDS before judging, so a late callback cannot touch the record.
   const std::string stopped = sys_.shutdown();
   if (failure.empty()) failure = stopped;
+  if (!temp_pki.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(temp_pki, ec);
+  }
   const std::string dir = sys_.dir();
 
   // Pass rule: identification within param_threshold on every parameter, every goal reached
@@ -278,8 +301,9 @@ int Demo::run() {
   }
   std::string error;
   if (!demo::write_outputs(rec_, dir, &error)) std::fprintf(stderr, "ftwire demo: %s\n", error.c_str());
-  std::printf("\n%s in %.1f s%s%s — %s/summary.json, %s/report.html\n", rec_.passed ? "PASSED" : "FAILED",
-              rec_.seconds, rec_.passed ? "" : ": ", rec_.failure.c_str(), dir.c_str(), dir.c_str());
+  std::printf("\n%s in %.1f s%s%s%s — %s/summary.json, %s/report.html\n", rec_.passed ? "PASSED" : "FAILED",
+              rec_.seconds, rec_.secure ? " (DDS Security on)" : "", rec_.passed ? "" : ": ",
+              rec_.failure.c_str(), dir.c_str(), dir.c_str());
   if (system::interrupted()) return 130;
   return rec_.passed ? 0 : 1;
 }
@@ -314,7 +338,15 @@ FTWIRE_COMMAND("demo", [](CLI::App& app) -> std::function<int()> {
       ->check(CLI::Range(1e-3, 1e3));
   app.add_option("--pose-std-deg", o->pose_std_deg, "sigma of its rotation, degrees")
       ->check(CLI::Range(1e-4, 90.0));
-  return [o] { return Demo(*o).run(); };
+  auto* secure = app.add_option("--secure", o->pki_dir,
+                                "DDS Security: every process with its own identity from this "
+                                "deploy/security/make-pki.sh folder (no folder: a fresh PKI in a temporary "
+                                "folder, deleted afterwards)")
+                     ->expected(0, 1);
+  return [o, secure] {
+    o->secure = secure->count() > 0;
+    return Demo(*o).run();
+  };
 });
 
 }  // namespace

@@ -121,6 +121,7 @@ nlohmann::json to_json(const Record& r) {
                       {"seed", r.seed},
                       {"domain", r.domain},
                       {"quick", r.quick},
+                      {"dds_security", r.secure},
                       {"identified",
                        {{"c", r.c_identified},
                         {"L", r.L_identified},

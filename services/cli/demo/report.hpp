@@ -42,6 +42,7 @@ struct Record {
   std::uint64_t seed = 0;
   int domain = 0;
   bool quick = false;
+  bool secure = false;  ///< DDS Security on (every process authenticated, topics encrypted)
   std::array<double, 3> c_true{}, c_identified{}, sigma_c{};
   double L_true = 0, L_identified = 0, sigma_L = 0;
   bool identified = false;

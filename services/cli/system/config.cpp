@@ -44,7 +44,8 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
   // 50 Hz keeps that flag within 20 ms of the arm (at 20 Hz, up to 50 ms late).
   constexpr const char* kFilter = "{type: butterworth2, cutoff_hz: 20, rate_hz: 100}";  // the sensing filter
   os << "# Written by `ftwire demo` / `ftwire experiment`: every service on a private DDS domain.\n"
-     << "dds: {domain_id: " << domain << "}\n"
+     << "dds: {domain_id: " << domain
+     << (c.security_dir.empty() ? std::string() : ", security: {dir: \"" + c.security_dir + "\"}") << "}\n"
      << "ftwire-sim:\n  mode: " << c.sim_mode << "\n  tick: 0.01\n"
      << (c.sim_speed != 1.0 ? "  speed: " + std::to_string(c.sim_speed) + "\n" : "")
      << "  truth_rate_hz: 50\n"

@@ -55,6 +55,9 @@ struct SystemConfig {
   /// `ftwire-plan:` section as a YAML flow mapping (used when ftwire-plan is a service).
   std::string plan_section = "{}";
   std::vector<std::string> services = default_services();
+  /// deploy/security/make-pki.sh folder: every service runs with DDS Security and its own
+  /// identity (`dds.security.dir`); empty = security off.
+  std::string security_dir;
 };
 
 /// `{position: [x, y, z], rpy: [r, p, y]}` (m, rad) for SystemConfig::initial_b.

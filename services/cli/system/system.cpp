@@ -63,6 +63,7 @@ void System::open_domain(int fixed_domain) {
     dds::ParticipantConfig pc;
     pc.domain_id = d;
     pc.name = client_;
+    if (!security_dir_.empty()) pc.security = dds::security_from_dir(security_dir_, dds::kOperatorIdentity);
     std::string error;
     participant_ = dds::Participant::create(pc, &error);
     if (!participant_) throw Abort("middleware error: " + error);
@@ -93,7 +94,13 @@ void System::open_domain(int fixed_domain) {
   throw Abort("no free DDS domain in 180..229");
 }
 
-const sim::Wire& System::write_config(const SystemConfig& config) {
+void System::use_security(const std::string& pki_dir) {
+  security_dir_ = std::filesystem::absolute(pki_dir).lexically_normal().string();
+}
+
+const sim::Wire& System::write_config(const SystemConfig& given) {
+  SystemConfig config = given;
+  config.security_dir = security_dir_;
   try {
     wire_ = sim::preset(config.preset);
   } catch (const std::exception& e) {
@@ -148,7 +155,7 @@ void System::start_children() {
                                      std::vector<std::string>{}, dir_ + "/logs", name));
   }
   say("started " + std::to_string(children_.size()) + " services on DDS domain " + std::to_string(domain_) +
-      " (logs in " + dir_ + "/logs)");
+      (security_dir_.empty() ? "" : " with DDS Security") + " (logs in " + dir_ + "/logs)");
 }
 
 void System::check() {
@@ -220,28 +227,29 @@ Identified System::identify(const IdentifyOptions& o) {
   const std::string bin = process::executable_dir();
   char nominal[64];
   std::snprintf(nominal, sizeof nominal, "%.6g", o.nominal_c);
-  process::ChildProcess ex({bin + "/ftwire",
-                            "identify",
-                            "--excite",
-                            "--domain",
-                            std::to_string(domain_),
-                            "--seed",
-                            std::to_string(seed_),
-                            "--poses",
-                            std::to_string(o.poses),
-                            "--timeout",
-                            std::to_string(static_cast<int>(o.timeout_s)),
-                            "--nominal-c",
-                            nominal,
-                            nominal,
-                            nominal,
-                            "--nominal-length",
-                            std::to_string(o.nominal_length),
-                            "--max-translation",
-                            std::to_string(o.max_translation),
-                            "--max-rotation",
-                            std::to_string(o.max_rotation)},
-                           {}, dir_ + "/logs", "identify-excite");
+  std::vector<std::string> argv{bin + "/ftwire",
+                                "identify",
+                                "--excite",
+                                "--domain",
+                                std::to_string(domain_),
+                                "--seed",
+                                std::to_string(seed_),
+                                "--poses",
+                                std::to_string(o.poses),
+                                "--timeout",
+                                std::to_string(static_cast<int>(o.timeout_s)),
+                                "--nominal-c",
+                                nominal,
+                                nominal,
+                                nominal,
+                                "--nominal-length",
+                                std::to_string(o.nominal_length),
+                                "--max-translation",
+                                std::to_string(o.max_translation),
+                                "--max-rotation",
+                                std::to_string(o.max_rotation)};
+  if (!security_dir_.empty()) argv.insert(argv.end(), {"--secure", security_dir_});
+  process::ChildProcess ex(argv, {}, dir_ + "/logs", "identify-excite");
   say("identification: exciting the wire (ftwire identify --excite)");
   while (!ex.wait(0ms)) {
     try {

@@ -102,6 +102,11 @@ class System {
   [[nodiscard]] const std::string& client() const { return client_; }
   [[nodiscard]] int domain() const { return domain_; }
 
+  /// DDS Security for the whole system (call before open_domain): this process and `ftwire identify
+  /// --excite` use the operator identity, every service its own (`dds.security.dir` in the
+  /// configuration file), all from `pki_dir`, a deploy/security/make-pki.sh folder.
+  void use_security(const std::string& pki_dir);
+  [[nodiscard]] const std::string& security_dir() const { return security_dir_; }
   /// Picks a domain that no ftwire service uses (no Health writer within 3 s): `fixed` ≥ 0 must
   /// be free, else the first free one of 180..229 from 180 + seed % 50. Creates the participant.
   void open_domain(int fixed);
@@ -153,6 +158,7 @@ class System {
   std::string client_;
   std::uint64_t seed_;
   int domain_ = -1;
+  std::string security_dir_;  ///< make-pki.sh folder, empty = security off
   sim::Wire wire_;
   std::vector<std::string> services_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();

@@ -9,7 +9,11 @@
 /// 2 on a setup failure.
 ///
 /// Usage: bench_latency [--seconds S] [--rate HZ] [--domain D] [--stability on|off]
-/// (--stability off: ftwire-shape skips the det J stability test, ≈ 5–10× cheaper per shape).
+///                      [--security off|on|both]
+/// (--stability off: ftwire-shape skips the det J stability test, ≈ 5–10× cheaper per shape;
+/// --security on: DDS Security with a fresh PKI from deploy/security/make-pki.sh, every process
+/// with its own identity, rt/wire/* encrypted; both: the same chain without and then with it in
+/// one run, on two domains, and the difference; the exit code judges the last run.)
 #include <geometry_msgs/msg/WrenchStampedPubSubTypes.h>
 #include <wire_msgs/msg/WireShapePubSubTypes.h>
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
@@ -19,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <unordered_set>
@@ -68,29 +73,18 @@ void report(const char* name, Hop& hop, std::size_t published) {
       percentile_ms(hop.latency_ns, 1.0));
 }
 
-}  // namespace
+/// p50 / p99 (ms) and loss of raw -> WireShape of one run.
+struct Figures {
+  double p50 = NAN, p99 = NAN, loss = NAN;
+};
 
-int main(int argc, char** argv) {
-  double seconds = 10.0;
-  double rate = 1000.0;
-  int domain = t::domain::kLatencyBench;
-  std::string stability = "on";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--seconds"))
-      seconds = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--rate"))
-      rate = std::atof(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--domain"))
-      domain = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--stability"))
-      stability = argv[i + 1];
-    else {
-      std::fprintf(stderr,
-                   "usage: bench_latency [--seconds S] [--rate HZ] [--domain D] [--stability on|off]\n");
-      return 2;
-    }
-  }
-  const std::string dds_section = "dds:\n  domain_id: " + std::to_string(domain) + "\n";
+/// One run of the chain on `domain`; with `pki` (a make-pki.sh folder) every participant is
+/// secured: the services with their own identities, this process as ftwire-sim (raw wrenches
+/// in) and as the operator (WireState and WireShape out). Returns false on a setup failure.
+bool run_case(int domain, const std::string& pki, double seconds, double rate, const std::string& stability,
+              Figures* figures) {
+  std::string dds_section = "dds:\n  domain_id: " + std::to_string(domain) + "\n";
+  if (!pki.empty()) dds_section += "  security: {dir: " + pki + "}\n";
   const std::string sensing_cfg =
       t::write_config("bench-sensing", dds_section +
                                            "ftwire-sensing:\n  pipeline:\n    filter: {type: none}\n"
@@ -100,21 +94,30 @@ int main(int argc, char** argv) {
                                          std::string(stability == "off" ? "false" : "true") + "\n");
 
   std::string error;
-  auto participant = t::make_participant(domain, "bench-latency", &error);
-  if (!participant) {
+  auto make = [&](const char* name, const char* identity) {
+    ftwire::dds::ParticipantConfig pc;
+    pc.domain_id = domain;
+    pc.name = name;
+    if (!pki.empty()) pc.security = ftwire::dds::security_from_dir(pki, identity);
+    return ftwire::dds::Participant::create(pc, &error);
+  };
+  // Without security one participant plays both roles, as before.
+  auto source = make("bench-latency", "ftwire-sim");
+  auto sink = pki.empty() ? source : make("bench-latency-operator", ftwire::dds::kOperatorIdentity);
+  if (!source || !sink) {
     std::fprintf(stderr, "bench_latency: %s\n", error.c_str());
-    return 2;
+    return false;
   }
   Hop to_state, to_shape;
   ftwire::dds::Publisher<geometry_msgs::msg::WrenchStampedPubSubType> raw(
-      participant, ftwire::dds::topics::kRawWrench, ftwire::dds::Role::kSensorStream);
+      source, ftwire::dds::topics::kRawWrench, ftwire::dds::Role::kSensorStream);
   ftwire::dds::Subscriber<wire_msgs::msg::WireStatePubSubType> states(
-      participant, ftwire::dds::topics::kWireState, ftwire::dds::Role::kSensorStream,
+      sink, ftwire::dds::topics::kWireState, ftwire::dds::Role::kSensorStream,
       [&](const wire_msgs::msg::WireState& m, const ftwire::dds::SampleMeta&) {
         if (!(m.flags() & 8u)) to_state.add(ftwire::dds::from_msg_time(m.raw_stamp()), ftwire::dds::now_ns());
       });
   ftwire::dds::Subscriber<wire_msgs::msg::WireShapePubSubType> shapes(
-      participant, ftwire::dds::topics::kShape, ftwire::dds::Role::kSensorStream,
+      sink, ftwire::dds::topics::kShape, ftwire::dds::Role::kSensorStream,
       [&](const wire_msgs::msg::WireShape& m, const ftwire::dds::SampleMeta&) {
         to_shape.add(ftwire::dds::from_msg_time(m.raw_stamp()), ftwire::dds::now_ns());
       });
@@ -124,7 +127,7 @@ int main(int argc, char** argv) {
   if (!raw.wait_for_readers(1, 30s) || !states.wait_for_writers(1, 30s) || !shapes.wait_for_writers(1, 30s)) {
     std::fprintf(stderr, "bench_latency: services not discovered\n%s\n%s\n", sensing.stderr_text().c_str(),
                  shape.stderr_text().c_str());
-    return 2;
+    return false;
   }
 
   const Vec6 a0 = (Vec6() << 0.01, 0.02, 0.03, -0.05, 0.04, 0.02).finished();
@@ -150,7 +153,7 @@ int main(int argc, char** argv) {
   if (!shapes.wait_for_count(1, 10s)) {
     std::fprintf(stderr, "bench_latency: no WireShape during warm-up\n%s\n%s\n",
                  sensing.stderr_text().c_str(), shape.stderr_text().c_str());
-    return 2;
+    return false;
   }
   std::this_thread::sleep_for(200ms);
   const std::int64_t from = ftwire::dds::now_ns();
@@ -159,8 +162,8 @@ int main(int argc, char** argv) {
   const std::size_t published = publish_for(seconds);
   std::this_thread::sleep_for(500ms);  // let the last samples through
 
-  std::printf("bench_latency: %zu raw samples at %.0f Hz over DDS loopback (domain %d)\n", published, rate,
-              domain);
+  std::printf("bench_latency: %zu raw samples at %.0f Hz over DDS loopback (domain %d, DDS Security %s)\n",
+              published, rate, domain, pki.empty() ? "off" : "on");
   report("raw -> WireState", to_state, published);
   report("raw -> WireShape", to_shape, published);
   sensing.terminate();
@@ -174,10 +177,77 @@ int main(int argc, char** argv) {
   }
 
   std::lock_guard lock(to_shape.mutex);
-  const double p50 = percentile_ms(to_shape.latency_ns, 0.50);
-  const double p99 = percentile_ms(to_shape.latency_ns, 0.99);
-  const double loss = 1.0 - static_cast<double>(to_shape.latency_ns.size()) / static_cast<double>(published);
-  const bool ok = p50 <= 1.0 && p99 <= 3.0 && loss <= 0.001;
+  figures->p50 = percentile_ms(to_shape.latency_ns, 0.50);
+  figures->p99 = percentile_ms(to_shape.latency_ns, 0.99);
+  figures->loss = 1.0 - static_cast<double>(to_shape.latency_ns.size()) / static_cast<double>(published);
+  return true;
+}
+
+/// A fresh PKI (make-pki.sh in a temporary folder); empty on failure.
+std::string make_pki() {
+  const std::string dir = t::temp_dir("bench-pki") + "/pki";
+  t::ChildProcess p({"/bin/bash", std::string(FTWIRE_SOURCE_DIR) + "/deploy/security/make-pki.sh", dir});
+  if (p.wait(120s).value_or(-1) != 0) {
+    std::fprintf(stderr, "bench_latency: make-pki.sh failed: %s\n", p.stderr_text().c_str());
+    return "";
+  }
+  return dir;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 10.0;
+  double rate = 1000.0;
+  int domain = t::domain::kLatencyBench;
+  std::string stability = "on";
+  std::string security = "off";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--rate"))
+      rate = std::atof(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--domain"))
+      domain = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--stability"))
+      stability = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--security") &&
+             (!std::strcmp(argv[i + 1], "off") || !std::strcmp(argv[i + 1], "on") ||
+              !std::strcmp(argv[i + 1], "both")))
+      security = argv[i + 1];
+    else {
+      std::fprintf(stderr,
+                   "usage: bench_latency [--seconds S] [--rate HZ] [--domain D] [--stability on|off] "
+                   "[--security off|on|both]\n");
+      return 2;
+    }
+  }
+  std::string pki;
+  if (security != "off" && (pki = make_pki()).empty()) return 2;
+  std::vector<std::pair<std::string, Figures>> runs;
+  for (const bool secure : {false, true}) {
+    if ((secure && security == "off") || (!secure && security == "on")) continue;
+    Figures f;
+    // The secured run on its own domain: nothing of the plain run's processes can linger there.
+    const int d = secure && security == "both" ? t::domain::kLatencyBenchSecure : domain;
+    if (!run_case(d, secure ? pki : "", seconds, rate, stability, &f)) return 2;
+    runs.emplace_back(secure ? "on" : "off", f);
+  }
+  if (runs.size() == 2) {
+    const auto& off = runs[0].second;
+    const auto& on = runs[1].second;
+    std::printf(
+        "DDS Security cost, raw -> WireShape at %.0f Hz: p50 %.3f -> %.3f ms (%+.3f), p99 %.3f -> %.3f ms "
+        "(%+.3f), loss %.4f -> %.4f %%\n",
+        rate, off.p50, on.p50, on.p50 - off.p50, off.p99, on.p99, on.p99 - off.p99, 100.0 * off.loss,
+        100.0 * on.loss);
+  }
+  if (!pki.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(pki).parent_path(), ec);  // private keys
+  }
+  const Figures& last = runs.back().second;
+  const bool ok = last.p50 <= 1.0 && last.p99 <= 3.0 && last.loss <= 0.001;
   std::printf("targets (p50 <= 1 ms, p99 <= 3 ms, loss <= 0.1 %%): %s\n", ok ? "met" : "NOT met");
   return ok ? 0 : 1;
 }

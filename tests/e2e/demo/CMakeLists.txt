@@ -9,3 +9,10 @@ add_test(NAME e2e_demo_soft_wire
   COMMAND ftwire demo --quick --preset nitinol-2mm-820 --seed 2 --domain 135 --max-estimate-error-mm 8
           --out ${CMAKE_BINARY_DIR}/e2e/demo-soft-wire)
 set_tests_properties(e2e_demo_soft_wire PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE)
+# The same with DDS Security (issue 17): a fresh PKI from deploy/security/make-pki.sh, every
+# service and the operator with its own identity, unauthenticated participants refused, rt/wire/*
+# encrypted. The operator sees only authenticated services, so a service left unsecured fails it.
+add_test(NAME e2e_demo_secure
+  COMMAND ftwire demo --quick --secure --seed 1 --domain 153 --out ${CMAKE_BINARY_DIR}/e2e/demo-secure)
+set_tests_properties(e2e_demo_secure PROPERTIES LABELS e2e TIMEOUT 300 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "PASSED in [0-9.]+ s \\(DDS Security on\\)")

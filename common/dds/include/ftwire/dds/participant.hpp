@@ -15,20 +15,9 @@
 #include <string_view>
 
 #include "ftwire/dds/qos.hpp"
+#include "ftwire/dds/security.hpp"
 
 namespace ftwire::dds {
-
-/// DDS Security (PKI-DH authentication, Access-Permissions, AES-GCM-GMAC), switched on by
-/// participant properties. Paths are plain file paths (the `file:` prefix is added).
-struct SecurityConfig {
-  bool enabled = false;
-  std::string identity_ca;
-  std::string identity_certificate;
-  std::string private_key;
-  std::string permissions_ca;
-  std::string governance;   ///< signed governance document (.p7s)
-  std::string permissions;  ///< signed permissions document (.p7s)
-};
 
 struct ParticipantConfig {
   int domain_id = 0;            ///< 0..232
@@ -52,7 +41,9 @@ class Participant {
  public:
   /// Creates the participant; on failure returns nullptr and a one-line reason in *error (also
   /// when a profiles file, from the configuration or FASTRTPS_DEFAULT_PROFILES_FILE, is missing,
-  /// does not parse or clashes with one loaded before).
+  /// does not parse or clashes with one loaded before, and when DDS Security refuses its files:
+  /// then the reason is Fast DDS's first security error, e.g. a permissions document whose
+  /// signature does not verify).
   static std::shared_ptr<Participant> create(const ParticipantConfig& config, std::string* error);
   ~Participant();
   Participant(const Participant&) = delete;

@@ -25,5 +25,9 @@ inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-
 inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
+inline constexpr int kSecurity = 150;            ///< tests/integration/security (secured sim, sensing, arm)
+inline constexpr int kSecurityFiles = 151;       ///< tests/integration/security refused security files
+inline constexpr int kLatencyBenchSecure = 152;  ///< tests/bench/latency with DDS Security
+inline constexpr int kE2eSecure = 153;           ///< tests/e2e demo --secure
 
 }  // namespace ftwire::test::domain
