@@ -204,13 +204,13 @@ void add_security(const SecurityConfig& s, fd::DomainParticipantQos& qos) {
   auto& props = qos.properties().properties();
   auto add = [&](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
   add("dds.sec.auth.plugin", "builtin.PKI-DH");
-  add("dds.sec.auth.builtin.PKI-DH.identity_ca", "file:" + s.identity_ca);
-  add("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file:" + s.identity_certificate);
-  add("dds.sec.auth.builtin.PKI-DH.private_key", "file:" + s.private_key);
+  add("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + s.identity_ca);
+  add("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + s.identity_certificate);
+  add("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + s.private_key);
   add("dds.sec.access.plugin", "builtin.Access-Permissions");
-  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file:" + s.permissions_ca);
-  add("dds.sec.access.builtin.Access-Permissions.governance", "file:" + s.governance);
-  add("dds.sec.access.builtin.Access-Permissions.permissions", "file:" + s.permissions);
+  add("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + s.permissions_ca);
+  add("dds.sec.access.builtin.Access-Permissions.governance", "file://" + s.governance);
+  add("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + s.permissions);
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 }  // namespace
@@ -244,8 +244,9 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
   if (self->participant_ == nullptr) {
     *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
     if (config.security.enabled) {
-      *error += ": DDS Security refused the files of identity '" + config.security.identity_certificate +
-                "': " + security_error.value_or("no reason given by Fast DDS");
+      *error += ": DDS Security refused its files (certificate '" + config.security.identity_certificate +
+                "', permissions '" + config.security.permissions +
+                "'): " + security_error.value_or("no reason given by Fast DDS");
     }
     return nullptr;
   }

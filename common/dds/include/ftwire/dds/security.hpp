@@ -9,7 +9,7 @@
 
 namespace ftwire::dds {
 
-/// Switched on by participant properties. Paths are plain file paths (the `file:` prefix is added).
+/// Switched on by participant properties. Paths are plain file paths (Fast DDS gets them as `file://PATH`).
 struct SecurityConfig {
   bool enabled = false;
   std::string identity_ca;           ///< CA that issued every trusted identity (PEM)
