@@ -61,13 +61,16 @@ class Watcher : public fd::DomainParticipantListener {
     else
       ++unauthorized;
   }
-  void on_publisher_discovery(fd::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fd::DomainParticipant* p, rtps::WriterDiscoveryInfo&& info) override {
+    // Fast DDS reports this participant's own endpoints too: only remote ones count.
     if (info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER &&
+        info.info.guid().guidPrefix != p->guid().guidPrefix &&
         ftwire_topic(info.info.topicName().to_string()))
       ++writers;
   }
-  void on_subscriber_discovery(fd::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(fd::DomainParticipant* p, rtps::ReaderDiscoveryInfo&& info) override {
     if (info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER &&
+        info.info.guid().guidPrefix != p->guid().guidPrefix &&
         ftwire_topic(info.info.topicName().to_string()))
       ++readers;
   }
@@ -135,7 +138,9 @@ int main(int argc, char** argv) {
     return 3;
   }
   Watcher watcher;
-  participant->native()->set_listener(&watcher);
+  // No status of the mask: a participant listener with data_on_readers would take the samples
+  // away from the readers' own listeners (discovery and authentication are reported regardless).
+  participant->native()->set_listener(&watcher, fd::StatusMask::none());
   std::cout << "ready" << std::endl;
   std::string task_state = "-", gripper_state = "-";
   int published = 0, task_matched = 0, gripper_matched = 0;

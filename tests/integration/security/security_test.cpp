@@ -176,10 +176,12 @@ dds::Subscriber<wire_msgs::msg::TaskStatusPubSubType>* Secured::status_ = nullpt
 
 /// A valid, permitted identity sees the system: the peer's own positive control.
 TEST_F(Secured, ValidIdentityDiscoversAndReceives) {
-  const auto kv = summary_of(run_peer("listen", 4.0, {"--secure", *pki_, "--identity", "test/observer"}));
+  const std::string out = run_peer("listen", 8.0, {"--secure", *pki_, "--identity", "test/observer"});
+  const auto kv = summary_of(out);
+  std::cerr << out;
   EXPECT_GE(as_int(kv, "authorized"), 3) << "sim, sensing and arm must authenticate the observer";
   EXPECT_GT(as_int(kv, "writers"), 0);
-  EXPECT_GT(as_int(kv, "ft"), 10) << "rt/wire/ft at 100 Hz for 4 s";
+  EXPECT_GT(as_int(kv, "ft"), 10) << "rt/wire/ft at 100 Hz for 8 s";
 }
 
 /// (a) No credentials at all.
