@@ -16,3 +16,11 @@ endif()
 add_library(ftwire_sim_recording INTERFACE)
 add_library(ftwire::sim_recording ALIAS ftwire_sim_recording)
 target_link_libraries(ftwire_sim_recording INTERFACE ftwire::sim ftwire::sensing ftwire::rod)
+
+# Simulated datasets in the recording layout (dataset_walk.hpp: `ftwire dataset --sim`).
+# Header-only for the same reason; needs ftwire::dataset (common/dataset).
+if(TARGET ftwire_dataset)
+  add_library(ftwire_sim_dataset INTERFACE)
+  add_library(ftwire::sim_dataset ALIAS ftwire_sim_dataset)
+  target_link_libraries(ftwire_sim_dataset INTERFACE ftwire::sim_recording ftwire::dataset ftwire::estimation)
+endif()

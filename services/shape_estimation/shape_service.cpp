@@ -10,6 +10,7 @@
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/loaded_backend.hpp"
+#include "ftwire/estimation/shape_uncertainty.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/service/logging.hpp"
 
@@ -39,7 +40,7 @@ std::string ShapeService::describe() const {
 void ShapeService::configure(const config::Config& s) {
   s.allow_only({"backend", "line_density_kg_m", "gravity_world", "base_orientation_world", "nominal",
                 "points", "stability", "frames", "self_intersection", "steps", "frame_id", "marker_rate_hz",
-                "marker_width_m", "monitor", "collision", "max_backlog", "fusion"});
+                "marker_width_m", "monitor", "collision", "max_backlog", "fusion", "uncertainty"});
   fusion_ = control::read_fusion_config(s.section("fusion"), fusion_);
   backend_name_ = s.get<std::string>("backend", "analytic");
   if (backend_name_ != "analytic" && backend_name_ != "loaded")
@@ -77,6 +78,8 @@ void ShapeService::configure(const config::Config& s) {
   options_.frames = s.get<bool>("frames", false);
   options_.self_intersection = s.get<bool>("self_intersection", false);
   options_.steps = static_cast<int>(s.number("steps", 0, 0, 1e6));
+  // Per-point standard deviation in WireShape.point_std (needs the point Jacobians ∂p_k/∂a).
+  options_.point_jacobians = s.get<bool>("uncertainty", true);
   options_.line_density_kg_m = line_density_kg_m_;
   options_.gravity_base = base_R_config_.transpose() * gravity_world_;
   frame_id_ = s.get<std::string>("frame_id", "base_wire");
@@ -362,7 +365,8 @@ void ShapeService::run() {
     }
     const std::int64_t t0 = steady_ns();
     const geometry::Vec6 measured = dds::from_array(m->a());
-    const geometry::Vec6 a = wire_state_at_rest(*m);
+    geometry::Mat6 cov = estimation::diagonal_covariance(fusion_.sample_std);
+    const geometry::Vec6 a = wire_state_at_rest(*m, cov);
     const estimation::ShapeEstimate e = backend_->estimate(a);
     const auto dt = static_cast<std::uint64_t>(steady_ns() - t0);
     compute_ns_total_.fetch_add(dt, std::memory_order_relaxed);
@@ -374,14 +378,15 @@ void ShapeService::run() {
       ctx_->health->set_error("shape failed for seq " + std::to_string(m->seq()) + ": " + e.error);
       continue;
     }
-    publish_shape(*m, e, a);
+    publish_shape(*m, e, a, cov);
     publish_marker(*m, e);
     if (monitor_) monitor(*m, a == measured ? e.tip : model_tip(measured));
   }
 }
 
-geometry::Vec6 ShapeService::wire_state_at_rest(const wire_msgs::msg::WireState& m) {
+geometry::Vec6 ShapeService::wire_state_at_rest(const wire_msgs::msg::WireState& m, geometry::Mat6& cov) {
   geometry::Vec6 measured = dds::from_array(m.a());
+  cov = estimation::diagonal_covariance(fusion_.sample_std);  // one sample's sensor noise
   if (!fusion_.enabled) return measured;
   std::optional<geometry::Pose> b;
   {
@@ -396,7 +401,9 @@ geometry::Vec6 ShapeService::wire_state_at_rest(const wire_msgs::msg::WireState&
     fused_seed_.reset();  // moving or no fresh pose: the wrench alone (less the tracked bias)
     rest_.reset();
     rest_bias_updated_ = false;
-    return bias_ ? geometry::Vec6(measured - bias_->bias()) : measured;
+    if (!bias_) return measured;
+    cov += bias_->covariance();  // the subtracted bias is itself uncertain
+    return measured - bias_->bias();
   }
   // At rest the wire does not move: the running mean of the samples since it stopped (its
   // covariance from the samples, AR(1)-corrected) is fused, so the estimate sharpens with rest.
@@ -438,15 +445,17 @@ geometry::Vec6 ShapeService::wire_state_at_rest(const wire_msgs::msg::WireState&
     fused_seed_.reset();
     rest_.reset();  // a contact changes the wrench: start the window again
     rest_bias_updated_ = false;
+    if (f.covariance.allFinite() && f.covariance.trace() > 0.0) cov = f.covariance;
     return f.a;
   }
   fused_.fetch_add(1, std::memory_order_relaxed);
   fused_seed_ = f.a;
+  if (f.covariance.allFinite() && f.covariance.trace() > 0.0) cov = f.covariance;  // the posterior
   return f.a;
 }
 
 void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e,
-                                 const geometry::Vec6& a) {
+                                 const geometry::Vec6& a, const geometry::Mat6& cov) {
   wire_msgs::msg::WireShape s;
   s.header().stamp(m.header().stamp());
   s.header().frame_id(frame_id_);
@@ -468,6 +477,7 @@ void ShapeService::publish_shape(const wire_msgs::msg::WireState& m, const estim
   s.source_sequence(m.seq());
   s.raw_stamp(m.raw_stamp());
   s.a(dds::to_array(a));
+  if (!e.point_jacobians.empty()) s.point_std(estimation::point_std(e.point_jacobians, cov));
   shape_pub_->publish(s);
   ctx_->health->count_out();
   published_.fetch_add(1, std::memory_order_relaxed);

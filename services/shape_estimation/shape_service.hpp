@@ -104,10 +104,14 @@ class ShapeService final : public service::Service {
   /// The wire state to estimate the shape of: with `fusion.enabled` and the arm at rest (a fresh
   /// ArmState, not moving), the sample fused with the measured pose b (control/fused_feedback.hpp,
   /// warm-started from the previous one); otherwise the sample itself. Worker thread.
-  geometry::Vec6 wire_state_at_rest(const wire_msgs::msg::WireState& m);
-  /// WireShape.a is `a`, the wire state the shape was computed from (fused or measured).
+  /// `cov` receives the covariance of that wire state ((N·m, N)²: the fusion's posterior, or the
+  /// per-sample noise diag(fusion.sample_std²) plus the tracked bias's covariance).
+  geometry::Vec6 wire_state_at_rest(const wire_msgs::msg::WireState& m, geometry::Mat6& cov);
+  /// WireShape.a is `a`, the wire state the shape was computed from (fused or measured);
+  /// WireShape.point_std its per-point standard deviation from `cov` (estimation/shape_uncertainty.hpp),
+  /// empty with `uncertainty: false`.
   void publish_shape(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e,
-                     const geometry::Vec6& a);
+                     const geometry::Vec6& a, const geometry::Mat6& cov);
   void publish_marker(const wire_msgs::msg::WireState& m, const estimation::ShapeEstimate& e);
   /// The model monitor on the tip predicted from the measured wrench (not the fused one, which
   /// the pose has pulled towards b).

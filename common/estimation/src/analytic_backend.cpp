@@ -8,10 +8,10 @@ rod::ForwardOptions AnalyticBackend::to_forward_options(const ShapeOptions& o) {
   rod::ForwardOptions f;
   f.points = o.points;
   f.stability = o.stability;
-  f.jacobian = o.stability;  // the stability test needs J; a plain shape does not
+  f.jacobian = o.stability || o.point_jacobians;  // the stability test needs J; a plain shape does not
   f.frames = o.frames;
   f.self_intersection = o.self_intersection;
-  f.point_jacobians = false;
+  f.point_jacobians = o.point_jacobians;
   f.integrator = rod::Integrator::kLieRk4;
   f.steps = o.steps;
   return f;
@@ -46,6 +46,7 @@ ShapeEstimate AnalyticBackend::estimate(const Vec6& a) {
   out.tip = r.tip;
   out.stable = r.stable;
   out.singular = r.singular;
+  out.point_jacobians = std::move(r.point_jacobians);
   return out;
 }
 

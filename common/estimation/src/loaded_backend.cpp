@@ -60,6 +60,7 @@ ShapeEstimate LoadedBackend::estimate(const Vec6& a) {
   out.tip = r.tip;
   out.stable = options_.stability && r.stable;
   out.singular = r.singular;
+  out.point_jacobians = std::move(r.point_jacobians);
   return out;
 }
 

@@ -112,6 +112,11 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
+    // A writer killed in the middle of its last row leaves that row without its line end; its
+    // cells may still count and parse (a number cut short), so the missing '\n' is the test.
+    if (f.eof())
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) +
+             ": the last row has no line end (torn row: the writer stopped while writing it)";
     const auto cells = split(line);
     if (cells.size() != header.size())
       return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": " +

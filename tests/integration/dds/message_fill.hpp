@@ -194,6 +194,8 @@ inline void fill(wire_msgs::msg::WireShape& m, Filler& r) {
   m.source_sequence(r.u64());
   fill(m.raw_stamp(), r);
   m.a(r.arr<6>());
+  m.point_std().resize(r.n());
+  for (auto& x : m.point_std()) x = r.d();
 }
 inline void fill(wire_msgs::msg::ArmState& m, Filler& r) {
   fill(m.header(), r);

@@ -9,3 +9,8 @@ if(TARGET ftwire_sensing_rod)
   ftwire_add_gtest(test_shape_evaluation SOURCES test_shape_evaluation.cpp test_marker_pipeline.cpp
     DEPS ftwire::estimation ftwire::sensing_rod LABELS unit TIMEOUT 60)
 endif()
+# Per-point shape uncertainty against the spread over noisy simulated samples.
+if(TARGET ftwire_sim_recording)
+  ftwire_add_gtest(test_shape_uncertainty SOURCES test_shape_uncertainty.cpp
+    DEPS ftwire::estimation ftwire::sim_recording LABELS unit TIMEOUT 60)
+endif()

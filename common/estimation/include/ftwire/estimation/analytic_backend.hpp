@@ -19,7 +19,7 @@ class AnalyticBackend final : public ShapeBackend {
   /// The rod::forward options this backend uses (for tests that recompute the same shape).
   [[nodiscard]] const rod::ForwardOptions& forward_options() const { return forward_; }
 
-  /// rod::ForwardOptions equivalent to `o` (shape only: no point Jacobians).
+  /// rod::ForwardOptions equivalent to `o` (point Jacobians only with o.point_jacobians).
   static rod::ForwardOptions to_forward_options(const ShapeOptions& o);
 
  private:

@@ -28,6 +28,9 @@ struct ShapeEstimate {
   Pose tip = Pose::Identity();  ///< predicted second-gripper wire frame b in the base frame
   bool stable = false;          ///< equilibrium stable (false when not tested)
   bool singular = false;        ///< a is in the singular set (straight wire, det J ≡ 0)
+  /// ∂p_k/∂a at each point (m per N·m, m per N; base wire frame), if options.point_jacobians
+  /// (shape_uncertainty.hpp turns them into per-point standard deviations).
+  std::vector<Eigen::Matrix<double, 3, 6>> point_jacobians;
 };
 
 /// Common options of every backend.
@@ -36,6 +39,7 @@ struct ShapeOptions {
   bool stability = true;             ///< run the stability test (costs ≈ 5–10× a plain shape)
   bool frames = false;               ///< also return the body frames at the points
   bool self_intersection = false;    ///< analytic backend: check self-contact (slower)
+  bool point_jacobians = false;      ///< analytic/loaded backend: also return ∂p_k/∂a (≈ 2× the cost)
   int steps = 0;                     ///< analytic/loaded backend: integrator steps, 0 = default rule
   double line_density_kg_m = 0.0;    ///< loaded backend: mass per length ρA of the wire, kg/m
   Vec3 gravity_base = Vec3::Zero();  ///< loaded backend: gravity in the base wire frame, m/s²

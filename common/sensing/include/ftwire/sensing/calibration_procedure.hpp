@@ -50,8 +50,9 @@ PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& re
 
 /// Reads a recording in the CSV layout of shared/data/*/samples.csv: a header row with
 /// `tau_x,tau_y,tau_z,f_x,f_y,f_z` and `m<k>_x,m<k>_y,m<k>_z` columns (other columns ignored,
-/// optional `sample` column used as index). Every row must have the header's column count (a torn
-/// row is refused). Returns a one-line error (file, line, column).
+/// optional `sample` column used as index). Every row must have the header's column count and
+/// end with a line end (a torn row, e.g. the last one of a recorder killed while writing it, is
+/// refused). Returns a one-line error (file, line, column).
 std::optional<std::string> read_calibration_csv(const std::string& path, std::vector<CalibrationRecord>& out);
 
 }  // namespace ftwire::sensing

@@ -25,5 +25,7 @@ inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-
 inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
+inline constexpr int kRecord = 145;  ///< tests/integration/record (ftwire record, sim → sensing → shape)
+inline constexpr int kRecordCli = 146;  ///< tests/integration/record CLI checks (bad input, no peers)
 
 }  // namespace ftwire::test::domain
