@@ -3,15 +3,23 @@
 namespace ftwire::dataset {
 namespace {
 
+// (built with += : GCC 12 -O3 gives a false -Wrestrict on "literal" + std::string)
 void add_xyz(std::vector<std::string>& h, const char* prefix, int k) {
-  const std::string base = prefix + std::to_string(k);
-  h.push_back(base + "_x");
-  h.push_back(base + "_y");
-  h.push_back(base + "_z");
+  std::string base = prefix;
+  base += std::to_string(k);
+  for (const char* axis : {"_x", "_y", "_z"}) {
+    std::string name = base;
+    name += axis;
+    h.push_back(std::move(name));
+  }
 }
 
 void add_pose(std::vector<std::string>& h, const std::string& prefix) {
-  for (const char* s : {"x", "y", "z", "qw", "qx", "qy", "qz"}) h.push_back(prefix + "_" + s);
+  for (const char* s : {"_x", "_y", "_z", "_qw", "_qx", "_qy", "_qz"}) {
+    std::string name = prefix;
+    name += s;
+    h.push_back(std::move(name));
+  }
 }
 
 }  // namespace
@@ -41,7 +49,12 @@ std::vector<std::string> Layout::header() const {
   h.emplace_back("shape_seq");
   h.emplace_back("shape_t_s");
   for (int k = 0; k < shape_points; ++k) add_xyz(h, "s", k);
-  for (int k = 0; k < shape_points; ++k) h.push_back("s" + std::to_string(k) + "_std");
+  for (int k = 0; k < shape_points; ++k) {
+    std::string name = "s";
+    name += std::to_string(k);
+    name += "_std";
+    h.push_back(std::move(name));
+  }
   for (const auto& e : extra) h.push_back(e);
   return h;
 }

@@ -93,7 +93,7 @@ TEST(DatasetLayout, HeaderNamesSitAtTheirOffsets) {
   bad = Layout{};
   bad.poly_points = 1;
   EXPECT_TRUE(bad.validate());
-  EXPECT_THROW(RowAssembler(bad), std::invalid_argument);
+  EXPECT_THROW(RowAssembler{bad}, std::invalid_argument);
 }
 
 TEST(RowAssembler, OneRowPerMarkerFrameWithTheLatestOfEveryStream) {
@@ -248,8 +248,8 @@ TEST(CsvWriter, RowsReadBackExactlyByTheRecordingReader) {
     MarkerSample m;
     m.stamp_ns = i * 10'000'000LL;
     m.points = c.markers;
+    if (i % 4 == 1) m.points.pop_back();  // the tip marker occluded
     std::shuffle(m.points.begin(), m.points.end(), rng);
-    if (i % 4 == 1) m.points.pop_back();  // an occluded marker
     const auto row = as.on_markers(m);
     ASSERT_TRUE(row);
     ASSERT_EQ(w.write(*row), std::nullopt);

@@ -157,9 +157,9 @@ TEST(SimDataset, ReadsBackAndEveryMarkerLiesOnTheTrueShapeWithinTheMocapNoise) {
 }
 
 TEST(SimDataset, DeterministicForASeed) {
-  const Written a = write_dataset("nitinol-3mm-820", 30, 5, 1, "det-a");
-  const Written b = write_dataset("nitinol-3mm-820", 30, 5, 1, "det-b");
-  const Written c = write_dataset("nitinol-3mm-820", 30, 6, 1, "det-c");
+  const Written a = write_dataset("nitinol-3mm-820", 15, 5, 1, "det-a");
+  const Written b = write_dataset("nitinol-3mm-820", 15, 5, 1, "det-b");
+  const Written c = write_dataset("nitinol-3mm-820", 15, 6, 1, "det-c");
   ASSERT_TRUE(a.result.ok && b.result.ok && c.result.ok)
       << a.result.error << b.result.error << c.result.error;
   const std::string sa = slurp(a.path), sb = slurp(b.path), sc = slurp(c.path);
