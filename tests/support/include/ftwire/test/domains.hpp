@@ -30,5 +30,7 @@ inline constexpr int kSecurity = 150;            ///< tests/integration/security
 inline constexpr int kSecurityFiles = 151;       ///< tests/integration/security refused security files
 inline constexpr int kLatencyBenchSecure = 152;  ///< tests/bench/latency with DDS Security
 inline constexpr int kE2eSecure = 153;           ///< tests/e2e demo --secure
+inline constexpr int kRecord = 145;  ///< tests/integration/record (ftwire record, sim → sensing → shape)
+inline constexpr int kRecordCli = 146;  ///< tests/integration/record CLI checks (bad input, no peers)
 
 }  // namespace ftwire::test::domain
