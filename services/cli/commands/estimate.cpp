@@ -11,7 +11,9 @@
 /// finite markers of the distance from each marker to the closest point of that polyline
 /// (estimation/polyline_distance.hpp). The backends: `analytic` the gravity-free Kirchhoff rod,
 /// `loaded` the rod under its weight ρA·g with g the constant --gravity (m/s², BASE WIRE frame)
-/// and ρA = --rho-a (kg/m), `learned` a learned decoder (not built yet: exit 2).
+/// and ρA = --rho-a (kg/m), `learned` a model of `ftwire learn train` (--model FILE; it carries its
+/// wire parameters and, for the hybrid, its physics backend; --calibration must be the one it was
+/// trained with; unavailable, exit 2, in a build without LibTorch).
 ///
 /// --range FIRST:LAST keeps the rows whose `sample` index is in [FIRST, LAST] (e.g. 755:942 for
 /// the out-of-sample block of shared/data/nitinol-2mm-820; several ranges: 0:150,302:754). --out writes one
@@ -43,6 +45,10 @@
 #include "ftwire/estimation/polyline_distance.hpp"
 #include "ftwire/estimation/sample_ranges.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
+#ifdef FTWIRE_HAVE_LEARNING
+#include "ftwire/learning/learned_backend.hpp"
+#include "ftwire/learning/training_data.hpp"
+#endif
 #include "ftwire/rod/load.hpp"
 #include "ftwire/sensing/calibration.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
@@ -74,6 +80,27 @@ rod::WireParams wire_params(const Options& o) {
   return wire_options::wire_params(o.wire_preset, o.c_text, o.length_text);
 }
 
+#ifdef FTWIRE_HAVE_LEARNING
+/// A learned model's input is the wrench calibrated as in training: refuses a --calibration
+/// other than the one recorded in the model (by content hash), or a missing one.
+void check_model_calibration(const nlohmann::json& meta, const std::string& calibration) {
+  const nlohmann::json& cal = meta.contains("calibration") ? meta["calibration"] : nlohmann::json(nullptr);
+  if (!cal.is_object()) {
+    if (!calibration.empty())
+      throw BadInput("--calibration: the model was trained on the uncalibrated wrench (leave it out)");
+    return;
+  }
+  const std::string file = cal.value("file", "?");
+  if (calibration.empty())
+    throw BadInput("the model was trained on the wrench calibrated by '" + file + "': pass --calibration");
+  const auto hash = learning::hash_file(calibration);
+  if (!hash) throw BadInput("--calibration: cannot read '" + calibration + "'");
+  if (*hash != cal.value("hash", ""))
+    throw BadInput("--calibration: '" + calibration + "' differs from the model's training calibration '" + file +
+                   "'");
+}
+#endif
+
 /// Number or null for the JSON summary.
 nlohmann::ordered_json number_or_null(bool have, double v) {
   return have ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
@@ -85,14 +112,19 @@ int run(const Options& o) {
   if (o.backend.empty()) throw BadInput("--backend is required: analytic, loaded or learned");
   if (o.backend != "analytic" && o.backend != "loaded" && o.backend != "learned")
     throw BadInput("--backend: unknown backend '" + o.backend + "' (expected: analytic, loaded, learned)");
-  if (o.backend == "learned") {
-    // LibTorch decoders are another issue: nothing can load a model yet.
-    if (o.model_file.empty()) throw BadInput("--backend learned needs --model FILE (and is not built yet)");
-    if (!std::ifstream(o.model_file)) throw BadInput("--model: cannot read '" + o.model_file + "'");
-    throw BadInput("--backend learned: not built yet in this binary (learned decoders are a later issue)");
+  const bool learned = o.backend == "learned";
+  if (learned) {
+    if (o.model_file.empty()) throw BadInput("--backend learned needs --model FILE (ftwire learn train)");
+#ifndef FTWIRE_HAVE_LEARNING
+    throw BadInput("--backend learned: not available in this build (configured without LibTorch: FTWIRE_WITH_TORCH=OFF)");
+#endif
+    if (!o.wire_preset.empty() || !o.c_text.empty() || !o.length_text.empty())
+      throw BadInput("--wire/--c/--length: a learned model carries its wire parameters");
+  } else if (!o.model_file.empty()) {
+    throw BadInput("--model is for --backend learned");
   }
-  if (!o.model_file.empty()) throw BadInput("--model is for --backend learned");
-  const rod::WireParams params = wire_params(o);
+  rod::WireParams params;
+  if (!learned) params = wire_params(o);
   estimation::SampleRanges range;
   if (auto e = estimation::SampleRanges::parse(o.range_text, range)) throw BadInput("--range: " + *e);
   const double points_d = parse_number(o.points_text, "--points");
@@ -111,12 +143,24 @@ int run(const Options& o) {
     so.gravity_base = geometry::Vec3(g[0], g[1], g[2]);
     so.line_density_kg_m = parse_number(o.rho_a_text, "--rho-a");
     if (!(so.line_density_kg_m >= 0.0)) throw BadInput("--rho-a: must be >= 0 (kg/m)");
-  } else if (!o.gravity_text.empty() || !o.rho_a_text.empty()) {
+  } else if (!learned && (!o.gravity_text.empty() || !o.rho_a_text.empty())) {
     throw BadInput("--gravity/--rho-a are for --backend loaded");
   }
   std::string error;
-  const std::unique_ptr<estimation::ShapeBackend> backend =
-      estimation::make_backend(o.backend, params, so, error);
+  std::unique_ptr<estimation::ShapeBackend> backend;
+  if (learned) {
+#ifdef FTWIRE_HAVE_LEARNING
+    if (!o.gravity_text.empty() || !o.rho_a_text.empty())
+      throw BadInput("--gravity/--rho-a: a learned model carries its physics backend");
+    auto lb = learning::LearnedBackend::load(o.model_file, so, error);
+    if (!lb) throw BadInput(error);
+    check_model_calibration(lb->learned().metadata(), o.calibration);
+    params = lb->params();
+    backend = std::move(lb);
+#endif
+  } else {
+    backend = estimation::make_backend(o.backend, params, so, error);
+  }
   if (!backend) throw BadInput(error);
 
   std::unique_ptr<sensing::Calibration> calibration;

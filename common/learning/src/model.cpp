@@ -1,0 +1,580 @@
+/// The LibTorch part of ftwire::learning: networks, training, archive I/O (model.hpp). The only
+/// translation unit of the project that includes LibTorch (compile time ~35 s).
+#include "ftwire/learning/model.hpp"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "ftwire/estimation/error_summary.hpp"
+#include "ftwire/estimation/polyline_distance.hpp"
+
+namespace ftwire::learning {
+namespace {
+
+constexpr const char* kFormat = "ftwire-learned-model";
+constexpr int kVersion = 1;
+constexpr const char* kMetaKey = "ftwire_meta";
+
+/// First line of a LibTorch error (its what() carries a backtrace).
+std::string first_line(const std::string& s) {
+  const auto n = s.find('\n');
+  return n == std::string::npos ? s : s.substr(0, n);
+}
+
+/// The networks of every kind in one module: the members a kind does not use stay null, so the
+/// archive holds exactly the kind's parameters.
+struct Net : torch::nn::Module {
+  ModelKind kind;
+  int m;       ///< output points
+  int hidden;  ///< hidden width
+  // fcnn, hybrid: 6 → H → H → H → 3m
+  torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr}, out{nullptr};
+  // dcnn, sncae decoder: 6 → H → 32·m/4 → (32, m/4) → ConvT → (16, m/2) → ConvT → (3, m)
+  torch::nn::Linear d1{nullptr}, d2{nullptr};
+  torch::nn::ConvTranspose1d dc1{nullptr}, dc2{nullptr};
+  // sncae encoder: (3, m) → Conv → (16, m/2) → Conv → (32, m/4) → H → 6
+  torch::nn::Conv1d ec1{nullptr}, ec2{nullptr};
+  torch::nn::Linear e1{nullptr}, e2{nullptr};
+
+  static constexpr int kC1 = 32;
+  static constexpr int kC2 = 16;
+
+  Net(ModelKind k, int points, int width) : kind(k), m(points), hidden(width) {
+    using torch::nn::Conv1dOptions;
+    using torch::nn::ConvTranspose1dOptions;
+    using torch::nn::Linear;
+    using torch::nn::LinearOptions;
+    if (k == ModelKind::kFcnn || k == ModelKind::kHybrid) {
+      l1 = register_module("l1", Linear(6, hidden));
+      l2 = register_module("l2", Linear(hidden, hidden));
+      l3 = register_module("l3", Linear(hidden, hidden));
+      out = register_module("out", Linear(hidden, 3 * m));
+      if (k == ModelKind::kHybrid) zero_output();  // start from the physics shape
+    } else {
+      d1 = register_module("d1", Linear(6, hidden));
+      d2 = register_module("d2", Linear(hidden, kC1 * (m / 4)));
+      dc1 = register_module("dc1", torch::nn::ConvTranspose1d(
+                                       ConvTranspose1dOptions(kC1, kC2, 4).stride(2).padding(1)));
+      dc2 = register_module("dc2", torch::nn::ConvTranspose1d(
+                                       ConvTranspose1dOptions(kC2, 3, 4).stride(2).padding(1)));
+      if (k == ModelKind::kSncae) {
+        ec1 = register_module("ec1", torch::nn::Conv1d(Conv1dOptions(3, kC2, 4).stride(2).padding(1)));
+        ec2 = register_module("ec2", torch::nn::Conv1d(Conv1dOptions(kC2, kC1, 4).stride(2).padding(1)));
+        e1 = register_module("e1", Linear(kC1 * (m / 4), hidden));
+        e2 = register_module("e2", Linear(hidden, 6));
+      }
+    }
+  }
+
+  /// Normalised a (B, 6) → normalised output (B, 3m), point-major (x0, y0, z0, x1, …).
+  torch::Tensor decode(const torch::Tensor& a) {
+    if (l1) {
+      auto h = torch::tanh(l1->forward(a));
+      h = torch::tanh(l2->forward(h));
+      h = torch::tanh(l3->forward(h));
+      return out->forward(h);
+    }
+    auto h = torch::tanh(d1->forward(a));
+    h = torch::tanh(d2->forward(h)).view({-1, kC1, m / 4});
+    h = torch::tanh(dc1->forward(h));
+    h = dc2->forward(h);                           // (B, 3, m)
+    return h.permute({0, 2, 1}).reshape({-1, 3 * m});  // (B, 3m)
+  }
+
+  /// Normalised shape (B, 3m) → normalised a (B, 6) (sncae only).
+  torch::Tensor encode(const torch::Tensor& y) {
+    auto h = y.view({-1, m, 3}).permute({0, 2, 1}).contiguous();  // (B, 3, m)
+    h = torch::tanh(ec1->forward(h));
+    h = torch::tanh(ec2->forward(h)).reshape({-1, kC1 * (m / 4)});
+    h = torch::tanh(e1->forward(h));
+    return e2->forward(h);
+  }
+
+  void zero_output() {
+    torch::NoGradGuard g;
+    if (out) {
+      out->weight.zero_();
+      out->bias.zero_();
+    } else {
+      dc2->weight.zero_();
+      dc2->bias.zero_();
+    }
+  }
+};
+
+std::vector<double> to_vec(const Vec6& v) { return {v(0), v(1), v(2), v(3), v(4), v(5)}; }
+
+bool finite_points(const std::vector<Vec3>& p) {
+  return std::all_of(p.begin(), p.end(), [](const Vec3& x) { return x.allFinite(); });
+}
+
+}  // namespace
+
+std::string kind_name(ModelKind k) {
+  switch (k) {
+    case ModelKind::kFcnn: return "fcnn";
+    case ModelKind::kDcnn: return "dcnn";
+    case ModelKind::kSncae: return "sncae";
+    case ModelKind::kHybrid: return "hybrid";
+  }
+  return "?";
+}
+
+std::optional<ModelKind> parse_kind(const std::string& name) {
+  for (ModelKind k : {ModelKind::kFcnn, ModelKind::kDcnn, ModelKind::kSncae, ModelKind::kHybrid})
+    if (kind_name(k) == name) return k;
+  return std::nullopt;
+}
+
+std::string hash_training_set(const TrainingSet& data) {
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](double v) {
+    unsigned char b[sizeof(double)];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+  };
+  for (std::size_t i = 0; i < data.a.size(); ++i) {
+    for (int j = 0; j < 6; ++j) mix(data.a[i](j));
+    if (i < data.shapes.size())
+      for (const auto& p : data.shapes[i])
+        for (int d = 0; d < 3; ++d) mix(p(d));
+  }
+  std::ostringstream s;
+  s << std::hex << h;
+  return s.str();
+}
+
+struct Model::Impl {
+  std::shared_ptr<Net> net;
+  nlohmann::json meta;
+  ModelKind kind = ModelKind::kFcnn;
+  int m = 0;
+  std::vector<double> a_mean, a_std;  ///< input normalisation (6), N·m and N
+  std::vector<double> y_mean;         ///< output mean (3m), m (zeros for the hybrid)
+  double y_scale = 1.0;               ///< output scale, m
+
+  /// Normalisation from the metadata (already validated).
+  void normalisation_from_meta() {
+    a_mean = meta["a_mean"].get<std::vector<double>>();
+    a_std = meta["a_std"].get<std::vector<double>>();
+    y_mean = meta["y_mean"].get<std::vector<double>>();
+    y_scale = meta["y_scale"].get<double>();
+  }
+};
+
+Model::Model(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Model::~Model() = default;
+
+ModelKind Model::kind() const { return impl_->kind; }
+int Model::points() const { return impl_->m; }
+const nlohmann::json& Model::metadata() const { return impl_->meta; }
+void Model::zero_output_layer() { impl_->net->zero_output(); }
+
+std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions& o, const nlohmann::json& meta,
+                                    TrainReport& report, std::string& error) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = data.a.size();
+  const bool hybrid = o.kind == ModelKind::kHybrid;
+  if (n < 8) {
+    error = "too few training samples (" + std::to_string(n) + ", need at least 8)";
+    return nullptr;
+  }
+  if (data.shapes.size() != n) {
+    error = "training set: " + std::to_string(data.shapes.size()) + " shapes for " + std::to_string(n) + " inputs";
+    return nullptr;
+  }
+  if (hybrid && data.physics.size() != n) {
+    error = "hybrid: needs the physics shape of every sample (" + std::to_string(data.physics.size()) + " of " +
+            std::to_string(n) + ")";
+    return nullptr;
+  }
+  if (!data.markers.empty() && data.markers.size() != n) {
+    error = "training set: markers for " + std::to_string(data.markers.size()) + " of " + std::to_string(n) +
+            " samples";
+    return nullptr;
+  }
+  const int m = static_cast<int>(data.shapes[0].size());
+  if (m < 8 || m > 4096 || ((o.kind == ModelKind::kDcnn || o.kind == ModelKind::kSncae) && m % 4 != 0)) {
+    error = "training set: " + std::to_string(m) + " points per shape (need 8..4096, a multiple of 4 for " +
+            "dcnn and sncae)";
+    return nullptr;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!data.a[i].allFinite()) {
+      error = "training set: sample " + std::to_string(i) + " has a non-finite input";
+      return nullptr;
+    }
+    if (static_cast<int>(data.shapes[i].size()) != m || !finite_points(data.shapes[i])) {
+      error = "training set: sample " + std::to_string(i) + " has a shape of another size or non-finite points";
+      return nullptr;
+    }
+    if (hybrid && (static_cast<int>(data.physics[i].size()) != m || !finite_points(data.physics[i]))) {
+      error = "training set: sample " + std::to_string(i) + " has a physics shape of another size or non-finite";
+      return nullptr;
+    }
+  }
+  if (!(o.val_fraction > 0.0 && o.val_fraction <= 0.5)) {
+    error = "validation fraction must be in (0, 0.5]";
+    return nullptr;
+  }
+  if (o.epochs < 1 || o.patience < 1 || o.batch < 1 || o.hidden < 1 || o.hidden > 4096 ||
+      !(o.learning_rate > 0.0) || !(o.weight_decay >= 0.0) || !(o.sncae_latent_weight >= 0.0) || o.threads < 1) {
+    error = "bad training options (epochs, patience, batch, hidden, learning rate, weight decay, threads)";
+    return nullptr;
+  }
+  const auto n_val = static_cast<std::size_t>(std::ceil(o.val_fraction * static_cast<double>(n)));
+  const std::size_t n_train = n - n_val;
+  if (n_val < 1 || n_train < 4) {
+    error = "training set too small for a validation block";
+    return nullptr;
+  }
+
+  try {
+    torch::set_num_threads(o.threads);
+    torch::manual_seed(o.seed);
+    auto impl = std::make_unique<Impl>();
+    impl->kind = o.kind;
+    impl->m = m;
+
+    // Normalisation from the training part only.
+    std::vector<double> a_mean(6, 0.0), a_std(6, 0.0), y_mean(static_cast<std::size_t>(3 * m), 0.0);
+    auto target = [&](std::size_t i, int k, int d) {
+      const auto ku = static_cast<std::size_t>(k);
+      const double y = data.shapes[i][ku](d);
+      return hybrid ? y - data.physics[i][ku](d) : y;
+    };
+    for (std::size_t i = 0; i < n_train; ++i)
+      for (int j = 0; j < 6; ++j) a_mean[static_cast<std::size_t>(j)] += data.a[i](j) / static_cast<double>(n_train);
+    for (std::size_t i = 0; i < n_train; ++i)
+      for (int j = 0; j < 6; ++j) {
+        const double d = data.a[i](j) - a_mean[static_cast<std::size_t>(j)];
+        a_std[static_cast<std::size_t>(j)] += d * d / static_cast<double>(n_train);
+      }
+    for (double& s : a_std) s = s > 1e-24 ? std::sqrt(s) : 1.0;
+    if (!hybrid)
+      for (std::size_t i = 0; i < n_train; ++i)
+        for (int k = 0; k < m; ++k)
+          for (int d = 0; d < 3; ++d)
+            y_mean[static_cast<std::size_t>(3 * k + d)] += target(i, k, d) / static_cast<double>(n_train);
+    double ss = 0.0;
+    for (std::size_t i = 0; i < n_train; ++i)
+      for (int k = 0; k < m; ++k)
+        for (int d = 0; d < 3; ++d) {
+          const double r = target(i, k, d) - y_mean[static_cast<std::size_t>(3 * k + d)];
+          ss += r * r;
+        }
+    double y_scale = std::sqrt(ss / static_cast<double>(n_train * static_cast<std::size_t>(3 * m)));
+    if (!(y_scale > 1e-9)) y_scale = 1e-3;  // targets equal the mean (or the physics): any scale
+
+    nlohmann::json j = meta.is_object() ? meta : nlohmann::json::object();
+    j["format"] = kFormat;
+    j["version"] = kVersion;
+    j["kind"] = kind_name(o.kind);
+    j["points"] = m;
+    j["hidden"] = o.hidden;
+    j["a_mean"] = a_mean;
+    j["a_std"] = a_std;
+    j["y_mean"] = y_mean;
+    j["y_scale"] = y_scale;
+    impl->meta = j;
+    impl->normalisation_from_meta();
+    impl->net = std::make_shared<Net>(o.kind, m, o.hidden);
+
+    // Tensors: inputs (n, 6) and targets (n, 3m), normalised, float.
+    std::vector<float> xa(n * 6), ya(n * static_cast<std::size_t>(3 * m));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int jj = 0; jj < 6; ++jj)
+        xa[i * 6 + static_cast<std::size_t>(jj)] = static_cast<float>(
+            (data.a[i](jj) - a_mean[static_cast<std::size_t>(jj)]) / a_std[static_cast<std::size_t>(jj)]);
+      for (int k = 0; k < m; ++k)
+        for (int d = 0; d < 3; ++d) {
+          const auto e = static_cast<std::size_t>(3 * k + d);
+          ya[i * static_cast<std::size_t>(3 * m) + e] = static_cast<float>((target(i, k, d) - y_mean[e]) / y_scale);
+        }
+    }
+    const auto ni = static_cast<std::int64_t>(n);
+    const torch::Tensor X = torch::from_blob(xa.data(), {ni, 6}, torch::kFloat).clone();
+    const torch::Tensor Y = torch::from_blob(ya.data(), {ni, 3 * m}, torch::kFloat).clone();
+    const auto nt = static_cast<std::int64_t>(n_train);
+    const torch::Tensor Xt = X.slice(0, 0, nt), Yt = Y.slice(0, 0, nt);
+    const torch::Tensor Xv = X.slice(0, nt), Yv = Y.slice(0, nt);
+
+    Net& net = *impl->net;
+    torch::optim::Adam opt(net.parameters(),
+                           torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));
+    const bool sncae = o.kind == ModelKind::kSncae;
+    const double w = o.sncae_latent_weight;
+    auto loss_of = [&](const torch::Tensor& x, const torch::Tensor& y) {
+      torch::Tensor loss = torch::mse_loss(net.decode(x), y);
+      if (sncae) {
+        const torch::Tensor z = net.encode(y);
+        loss = loss + torch::mse_loss(net.decode(z), y) + w * torch::mse_loss(z, x);
+      }
+      return loss;
+    };
+
+    std::mt19937_64 rng(o.seed);
+    std::vector<std::int64_t> perm(n_train);
+    for (std::size_t i = 0; i < n_train; ++i) perm[i] = static_cast<std::int64_t>(i);
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<torch::Tensor> best_params;
+    int best_epoch = 0, epoch = 0;
+    for (epoch = 1; epoch <= o.epochs; ++epoch) {
+      for (std::size_t i = n_train - 1; i > 0; --i) std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
+      const torch::Tensor order = torch::from_blob(perm.data(), {nt}, torch::kLong);
+      double train_sum = 0.0;
+      std::int64_t batches = 0;
+      for (std::int64_t s = 0; s < nt; s += o.batch) {
+        const torch::Tensor idx = order.slice(0, s, std::min<std::int64_t>(s + o.batch, nt));
+        opt.zero_grad();
+        const torch::Tensor loss = loss_of(Xt.index_select(0, idx), Yt.index_select(0, idx));
+        loss.backward();
+        opt.step();
+        train_sum += loss.item<double>();
+        ++batches;
+      }
+      double val = 0.0;
+      {
+        torch::NoGradGuard g;
+        val = torch::mse_loss(net.decode(Xv), Yv).item<double>();  // the shape error only
+      }
+      if (!std::isfinite(val)) {
+        error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
+        return nullptr;
+      }
+      if (val < best) {
+        best = val;
+        best_epoch = epoch;
+        best_params.clear();
+        for (const auto& p : net.parameters()) best_params.push_back(p.detach().clone());
+      }
+      if (o.progress) o.progress(epoch, o.epochs, train_sum / static_cast<double>(batches), val);
+      if (epoch - best_epoch >= o.patience) break;
+    }
+    {
+      torch::NoGradGuard g;
+      auto params = net.parameters();
+      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best_params[i]);
+    }
+    auto model = std::unique_ptr<Model>(new Model(std::move(impl)));
+
+    // Validation error of the kept weights in mm, the metric of `ftwire estimate` when markers exist.
+    std::vector<double> errs;
+    std::vector<Vec3> pts;
+    for (std::size_t i = n_train; i < n; ++i) {
+      std::string e;
+      if (!model->predict(data.a[i], hybrid ? &data.physics[i] : nullptr, pts, e)) continue;
+      if (!data.markers.empty()) {
+        const auto me = estimation::marker_error(pts, data.markers[i]);
+        if (me.ok) errs.push_back(1e3 * me.rms_m);
+      } else {
+        double s2 = 0.0;
+        for (int k = 0; k < m; ++k) s2 += (pts[static_cast<std::size_t>(k)] - data.shapes[i][static_cast<std::size_t>(k)]).squaredNorm();
+        errs.push_back(1e3 * std::sqrt(s2 / m));
+      }
+    }
+    const auto summary = estimation::summarise_errors(errs);
+    report.epochs = std::min(epoch, o.epochs);
+    report.best_epoch = best_epoch;
+    report.train_samples = n_train;
+    report.val_samples = n_val;
+    report.val_median_mm = summary.median;
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto& mj = model->impl_->meta;
+    mj["training"] = {{"seed", o.seed},
+                      {"epochs", report.epochs},
+                      {"best_epoch", best_epoch},
+                      {"train_samples", n_train},
+                      {"val_samples", n_val},
+                      {"val_fraction", o.val_fraction},
+                      {"val_median_mm", report.val_median_mm},
+                      {"val_loss", best},
+                      {"batch", o.batch},
+                      {"learning_rate", o.learning_rate},
+                      {"weight_decay", o.weight_decay},
+                      {"sncae_latent_weight", w},
+                      {"data_hash", hash_training_set(data)}};
+    return model;
+  } catch (const c10::Error& e) {
+    error = "LibTorch: " + first_line(e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    error = first_line(e.what());
+  }
+  return nullptr;
+}
+
+std::optional<std::string> Model::save(const std::string& path) const {
+  try {
+    torch::serialize::OutputArchive ar;
+    impl_->net->save(ar);
+    ar.write(kMetaKey, c10::IValue(impl_->meta.dump()));
+    ar.save_to(path);
+  } catch (const c10::Error& e) {
+    return "'" + path + "': cannot write the model (" + first_line(e.what_without_backtrace()) + ")";
+  } catch (const std::exception& e) {
+    return "'" + path + "': cannot write the model (" + first_line(e.what()) + ")";
+  }
+  return std::nullopt;
+}
+
+std::unique_ptr<Model> Model::load(const std::string& path, std::string& error, std::optional<ModelKind> expected) {
+  const std::string where = "model '" + path + "': ";
+  if (!std::ifstream(path)) {
+    error = where + "cannot read the file";
+    return nullptr;
+  }
+  try {
+    torch::serialize::InputArchive ar;
+    try {
+      ar.load_from(path);
+    } catch (const c10::Error&) {
+      error = where + "not a LibTorch archive (not a model file of `ftwire learn train`)";
+      return nullptr;
+    }
+    c10::IValue v;
+    if (!ar.try_read(kMetaKey, v) || !v.isString()) {
+      error = where + "no ftwire metadata (a LibTorch archive, but not of `ftwire learn train`)";
+      return nullptr;
+    }
+    auto impl = std::make_unique<Impl>();
+    try {
+      impl->meta = nlohmann::json::parse(v.toStringRef());
+    } catch (const nlohmann::json::exception&) {
+      error = where + "metadata is not valid JSON";
+      return nullptr;
+    }
+    const auto& j = impl->meta;
+    if (!j.is_object() || j.value("format", "") != kFormat) {
+      error = where + "metadata format is not '" + std::string(kFormat) + "'";
+      return nullptr;
+    }
+    if (j.value("version", 0) != kVersion) {
+      error = where + "metadata version " + j.value("version", nlohmann::json(nullptr)).dump() + " (expected " +
+              std::to_string(kVersion) + ")";
+      return nullptr;
+    }
+    const auto kind = parse_kind(j.value("kind", ""));
+    if (!kind) {
+      error = where + "unknown model kind " + j.value("kind", nlohmann::json(nullptr)).dump();
+      return nullptr;
+    }
+    if (expected && *kind != *expected) {
+      error = where + "is a " + kind_name(*kind) + " model, expected " + kind_name(*expected);
+      return nullptr;
+    }
+    auto number_array = [&j](const char* key, std::size_t size) {
+      if (!j.contains(key) || !j[key].is_array() || j[key].size() != size) return false;
+      return std::all_of(j[key].begin(), j[key].end(),
+                         [](const nlohmann::json& x) { return x.is_number() && std::isfinite(x.get<double>()); });
+    };
+    const int m = j.value("points", 0);
+    const int hidden = j.value("hidden", 0);
+    const bool conv = *kind == ModelKind::kDcnn || *kind == ModelKind::kSncae;
+    if (m < 8 || m > 4096 || (conv && m % 4 != 0) || hidden < 1 || hidden > 4096 || !number_array("a_mean", 6) ||
+        !number_array("a_std", 6) || !number_array("y_mean", static_cast<std::size_t>(3 * m)) ||
+        !j.contains("y_scale") || !j["y_scale"].is_number() || !(j["y_scale"].get<double>() > 0.0)) {
+      error = where + "metadata: bad points, hidden or normalisation";
+      return nullptr;
+    }
+    impl->kind = *kind;
+    impl->m = m;
+    impl->normalisation_from_meta();
+    impl->net = std::make_shared<Net>(*kind, m, hidden);
+    try {
+      impl->net->load(ar);
+    } catch (const c10::Error& e) {
+      error = where + "weights do not fit the metadata (" + first_line(e.what_without_backtrace()) + ")";
+      return nullptr;
+    }
+    impl->net->eval();
+    return std::unique_ptr<Model>(new Model(std::move(impl)));
+  } catch (const c10::Error& e) {
+    error = where + first_line(e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    error = where + first_line(e.what());
+  }
+  return nullptr;
+}
+
+bool Model::predict(const Vec6& a, const std::vector<Vec3>* physics, std::vector<Vec3>& out,
+                    std::string& error) const {
+  const Impl& im = *impl_;
+  if (!a.allFinite()) {
+    error = "input wrench is not finite";
+    return false;
+  }
+  const bool hybrid = im.kind == ModelKind::kHybrid;
+  if (hybrid && (physics == nullptr || static_cast<int>(physics->size()) != im.m || !finite_points(*physics))) {
+    error = "hybrid: needs a finite physics shape of " + std::to_string(im.m) + " points";
+    return false;
+  }
+  try {
+    torch::NoGradGuard g;
+    float x[6];
+    for (int j = 0; j < 6; ++j)
+      x[j] = static_cast<float>((a(j) - im.a_mean[static_cast<std::size_t>(j)]) / im.a_std[static_cast<std::size_t>(j)]);
+    const torch::Tensor y = im.net->decode(torch::from_blob(x, {1, 6}, torch::kFloat)).contiguous();
+    const float* yp = y.data_ptr<float>();
+    out.resize(static_cast<std::size_t>(im.m));
+    for (int k = 0; k < im.m; ++k) {
+      Vec3 p;
+      for (int d = 0; d < 3; ++d) {
+        const auto e = static_cast<std::size_t>(3 * k + d);
+        const double base = hybrid ? (*physics)[static_cast<std::size_t>(k)](d) : im.y_mean[e];
+        p(d) = base + im.y_scale * static_cast<double>(yp[e]);
+      }
+      out[static_cast<std::size_t>(k)] = p;
+    }
+  } catch (const c10::Error& e) {
+    error = "LibTorch: " + first_line(e.what_without_backtrace());
+    return false;
+  }
+  if (!finite_points(out)) {
+    error = "model output is not finite";
+    return false;
+  }
+  return true;
+}
+
+bool Model::encode(const std::vector<Vec3>& shape, Vec6& a, std::string& error) const {
+  const Impl& im = *impl_;
+  if (im.kind != ModelKind::kSncae) {
+    error = "only an sncae model has an encoder (this one is " + kind_name(im.kind) + ")";
+    return false;
+  }
+  if (static_cast<int>(shape.size()) != im.m || !finite_points(shape)) {
+    error = "encoder: needs " + std::to_string(im.m) + " finite points";
+    return false;
+  }
+  try {
+    torch::NoGradGuard g;
+    std::vector<float> y(static_cast<std::size_t>(3 * im.m));
+    for (int k = 0; k < im.m; ++k)
+      for (int d = 0; d < 3; ++d) {
+        const auto e = static_cast<std::size_t>(3 * k + d);
+        y[e] = static_cast<float>((shape[static_cast<std::size_t>(k)](d) - im.y_mean[e]) / im.y_scale);
+      }
+    const torch::Tensor z = im.net->encode(torch::from_blob(y.data(), {1, 3 * im.m}, torch::kFloat)).contiguous();
+    const float* zp = z.data_ptr<float>();
+    for (int j = 0; j < 6; ++j)
+      a(j) = im.a_mean[static_cast<std::size_t>(j)] +
+             im.a_std[static_cast<std::size_t>(j)] * static_cast<double>(zp[j]);
+  } catch (const c10::Error& e) {
+    error = "LibTorch: " + first_line(e.what_without_backtrace());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ftwire::learning

@@ -1,0 +1,139 @@
+#include "ftwire/learning/training_data.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "ftwire/sensing/calibration_procedure.hpp"
+
+namespace ftwire::learning {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) {
+    if (!cell.empty() && cell.back() == '\r') cell.pop_back();
+    cells.push_back(cell);
+  }
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+bool parse_cell(const std::string& s, double& v) {
+  if (s == "nan" || s == "NaN") {
+    v = std::nan("");
+    return true;
+  }
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+std::optional<std::string> read_curve_points(const std::string& path,
+                                             std::map<std::int64_t, std::vector<Vec3>>& out) {
+  std::ifstream f(path);
+  if (!f) return "'" + path + "': cannot read";
+  std::string line;
+  if (!std::getline(f, line)) return "'" + path + "': empty file";
+  const auto header = split(line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const auto sample = col.find("sample");
+  if (sample == col.end()) return "'" + path + "': missing column 'sample'";
+  std::vector<std::size_t> pc;  // x, y, z column of each point
+  for (int k = 0;; ++k) {
+    const std::string base = "p" + std::to_string(k);
+    const auto x = col.find(base + "_x"), y = col.find(base + "_y"), z = col.find(base + "_z");
+    if (x == col.end() || y == col.end() || z == col.end()) break;
+    pc.insert(pc.end(), {x->second, y->second, z->second});
+  }
+  if (pc.size() < 6) return "'" + path + "': no curve point columns p0_x, p0_y, p0_z, p1_x ... (the targets)";
+  std::size_t lineno = 1;
+  out.clear();
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split(line);
+    const std::string where = "'" + path + "' line " + std::to_string(lineno) + ": ";
+    if (cells.size() != header.size())
+      return where + std::to_string(cells.size()) + " columns, the header has " + std::to_string(header.size()) +
+             " (torn or malformed row)";
+    double idx = 0;
+    if (!parse_cell(cells[sample->second], idx) || !std::isfinite(idx) || std::floor(idx) != idx)
+      return where + "column 'sample' is not an integer ('" + cells[sample->second] + "')";
+    std::vector<Vec3> pts(pc.size() / 3);
+    for (std::size_t i = 0; i < pc.size(); ++i)
+      if (!parse_cell(cells[pc[i]], pts[i / 3](static_cast<int>(i % 3))))
+        return where + "column '" + header[pc[i]] + "' is not a number ('" + cells[pc[i]] + "')";
+    out[static_cast<std::int64_t>(idx)] = std::move(pts);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> build_training_set(const std::string& csv, const estimation::SampleRanges& range,
+                                              const sensing::Calibration* calibration,
+                                              estimation::ShapeBackend* physics, TrainingSet& out,
+                                              TrainingSetInfo& info) {
+  std::vector<sensing::CalibrationRecord> records;
+  if (auto e = sensing::read_calibration_csv(csv, records)) return e;
+  std::map<std::int64_t, std::vector<Vec3>> curves;
+  if (auto e = read_curve_points(csv, curves)) return e;
+  out = TrainingSet{};
+  info = TrainingSetInfo{};
+  auto skip = [&info](std::int64_t i, const std::string& why) {
+    info.skipped.push_back("sample " + std::to_string(i) + ": " + why);
+  };
+  for (const auto& rec : records) {
+    if (!range.contains(rec.index)) continue;
+    const auto c = curves.find(rec.index);
+    if (c == curves.end()) {
+      skip(rec.index, "no curve points");
+      continue;
+    }
+    const Vec6 a = calibration != nullptr ? calibration->apply(rec.raw) : rec.raw;
+    if (!a.allFinite()) {
+      skip(rec.index, "wrench (calibrated) is not finite");
+      continue;
+    }
+    bool finite = true;
+    for (const auto& p : c->second) finite = finite && p.allFinite();
+    if (!finite) {
+      skip(rec.index, "curve points not finite");
+      continue;
+    }
+    if (physics != nullptr) {
+      estimation::ShapeEstimate s = physics->estimate(a);
+      if (!s.ok || s.points.size() != c->second.size()) {
+        skip(rec.index, "physics shape: " + (s.ok ? std::string("wrong point count") : s.error));
+        continue;
+      }
+      out.physics.push_back(std::move(s.points));
+    }
+    out.a.push_back(a);
+    out.shapes.push_back(c->second);
+    out.markers.push_back(rec.markers);
+    info.samples.push_back(rec.index);
+  }
+  if (out.a.empty()) return "'" + csv + "': no usable sample in the range";
+  return std::nullopt;
+}
+
+std::optional<std::string> hash_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return std::nullopt;
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::istreambuf_iterator<char> it(f), end; it != end; ++it) {
+    h ^= static_cast<unsigned char>(*it);
+    h *= 1099511628211ULL;
+  }
+  std::ostringstream s;
+  s << std::hex << h;
+  return s.str();
+}
+
+}  // namespace ftwire::learning
