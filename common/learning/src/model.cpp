@@ -110,8 +110,6 @@ struct Net : torch::nn::Module {
   }
 };
 
-std::vector<double> to_vec(const Vec6& v) { return {v(0), v(1), v(2), v(3), v(4), v(5)}; }
-
 bool finite_points(const std::vector<Vec3>& p) {
   return std::all_of(p.begin(), p.end(), [](const Vec3& x) { return x.allFinite(); });
 }

@@ -47,8 +47,15 @@ std::optional<std::string> read_curve_points(const std::string& path,
   if (sample == col.end()) return "'" + path + "': missing column 'sample'";
   std::vector<std::size_t> pc;  // x, y, z column of each point
   for (int k = 0;; ++k) {
-    const std::string base = "p" + std::to_string(k);
-    const auto x = col.find(base + "_x"), y = col.find(base + "_y"), z = col.find(base + "_z");
+    // (built with += : GCC 12 -O3 gives a false -Wrestrict on "literal" + std::string)
+    std::string name = "p";
+    name += std::to_string(k);
+    name += "_x";
+    const auto x = col.find(name);
+    name.back() = 'y';
+    const auto y = col.find(name);
+    name.back() = 'z';
+    const auto z = col.find(name);
     if (x == col.end() || y == col.end() || z == col.end()) break;
     pc.insert(pc.end(), {x->second, y->second, z->second});
   }
