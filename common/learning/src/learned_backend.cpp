@@ -51,7 +51,8 @@ std::unique_ptr<estimation::ShapeBackend> physics_from_metadata(const nlohmann::
   return estimation::make_backend(name, wire, so, error);
 }
 
-std::unique_ptr<LearnedBackend> LearnedBackend::load(const std::string& path, const estimation::ShapeOptions& options,
+std::unique_ptr<LearnedBackend> LearnedBackend::load(const std::string& path,
+                                                     const estimation::ShapeOptions& options,
                                                      std::string& error) {
   if (auto e = options.validate()) {
     error = *e;

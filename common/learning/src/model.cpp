@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
-#include <limits>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -61,10 +61,10 @@ struct Net : torch::nn::Module {
     } else {
       d1 = register_module("d1", Linear(6, hidden));
       d2 = register_module("d2", Linear(hidden, kC1 * (m / 4)));
-      dc1 = register_module("dc1", torch::nn::ConvTranspose1d(
-                                       ConvTranspose1dOptions(kC1, kC2, 4).stride(2).padding(1)));
-      dc2 = register_module("dc2", torch::nn::ConvTranspose1d(
-                                       ConvTranspose1dOptions(kC2, 3, 4).stride(2).padding(1)));
+      dc1 = register_module(
+          "dc1", torch::nn::ConvTranspose1d(ConvTranspose1dOptions(kC1, kC2, 4).stride(2).padding(1)));
+      dc2 = register_module(
+          "dc2", torch::nn::ConvTranspose1d(ConvTranspose1dOptions(kC2, 3, 4).stride(2).padding(1)));
       if (k == ModelKind::kSncae) {
         ec1 = register_module("ec1", torch::nn::Conv1d(Conv1dOptions(3, kC2, 4).stride(2).padding(1)));
         ec2 = register_module("ec2", torch::nn::Conv1d(Conv1dOptions(kC2, kC1, 4).stride(2).padding(1)));
@@ -85,7 +85,7 @@ struct Net : torch::nn::Module {
     auto h = torch::tanh(d1->forward(a));
     h = torch::tanh(d2->forward(h)).view({-1, kC1, m / 4});
     h = torch::tanh(dc1->forward(h));
-    h = dc2->forward(h);                           // (B, 3, m)
+    h = dc2->forward(h);                               // (B, 3, m)
     return h.permute({0, 2, 1}).reshape({-1, 3 * m});  // (B, 3m)
   }
 
@@ -118,10 +118,14 @@ bool finite_points(const std::vector<Vec3>& p) {
 
 std::string kind_name(ModelKind k) {
   switch (k) {
-    case ModelKind::kFcnn: return "fcnn";
-    case ModelKind::kDcnn: return "dcnn";
-    case ModelKind::kSncae: return "sncae";
-    case ModelKind::kHybrid: return "hybrid";
+    case ModelKind::kFcnn:
+      return "fcnn";
+    case ModelKind::kDcnn:
+      return "dcnn";
+    case ModelKind::kSncae:
+      return "sncae";
+    case ModelKind::kHybrid:
+      return "hybrid";
   }
   return "?";
 }
@@ -179,8 +183,8 @@ int Model::points() const { return impl_->m; }
 const nlohmann::json& Model::metadata() const { return impl_->meta; }
 void Model::zero_output_layer() { impl_->net->zero_output(); }
 
-std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions& o, const nlohmann::json& meta,
-                                    TrainReport& report, std::string& error) {
+std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions& o,
+                                    const nlohmann::json& meta, TrainReport& report, std::string& error) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = data.a.size();
   const bool hybrid = o.kind == ModelKind::kHybrid;
@@ -189,12 +193,13 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     return nullptr;
   }
   if (data.shapes.size() != n) {
-    error = "training set: " + std::to_string(data.shapes.size()) + " shapes for " + std::to_string(n) + " inputs";
+    error = "training set: " + std::to_string(data.shapes.size()) + " shapes for " + std::to_string(n) +
+            " inputs";
     return nullptr;
   }
   if (hybrid && data.physics.size() != n) {
-    error = "hybrid: needs the physics shape of every sample (" + std::to_string(data.physics.size()) + " of " +
-            std::to_string(n) + ")";
+    error = "hybrid: needs the physics shape of every sample (" + std::to_string(data.physics.size()) +
+            " of " + std::to_string(n) + ")";
     return nullptr;
   }
   if (!data.markers.empty() && data.markers.size() != n) {
@@ -214,11 +219,13 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
       return nullptr;
     }
     if (static_cast<int>(data.shapes[i].size()) != m || !finite_points(data.shapes[i])) {
-      error = "training set: sample " + std::to_string(i) + " has a shape of another size or non-finite points";
+      error =
+          "training set: sample " + std::to_string(i) + " has a shape of another size or non-finite points";
       return nullptr;
     }
     if (hybrid && (static_cast<int>(data.physics[i].size()) != m || !finite_points(data.physics[i]))) {
-      error = "training set: sample " + std::to_string(i) + " has a physics shape of another size or non-finite";
+      error =
+          "training set: sample " + std::to_string(i) + " has a physics shape of another size or non-finite";
       return nullptr;
     }
   }
@@ -227,7 +234,8 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     return nullptr;
   }
   if (o.epochs < 1 || o.patience < 1 || o.batch < 1 || o.hidden < 1 || o.hidden > 4096 ||
-      !(o.learning_rate > 0.0) || !(o.weight_decay >= 0.0) || !(o.sncae_latent_weight >= 0.0) || o.threads < 1) {
+      !(o.learning_rate > 0.0) || !(o.weight_decay >= 0.0) || !(o.sncae_latent_weight >= 0.0) ||
+      o.threads < 1) {
     error = "bad training options (epochs, patience, batch, hidden, learning rate, weight decay, threads)";
     return nullptr;
   }
@@ -253,7 +261,8 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
       return hybrid ? y - data.physics[i][ku](d) : y;
     };
     for (std::size_t i = 0; i < n_train; ++i)
-      for (int j = 0; j < 6; ++j) a_mean[static_cast<std::size_t>(j)] += data.a[i](j) / static_cast<double>(n_train);
+      for (int j = 0; j < 6; ++j)
+        a_mean[static_cast<std::size_t>(j)] += data.a[i](j) / static_cast<double>(n_train);
     for (std::size_t i = 0; i < n_train; ++i)
       for (int j = 0; j < 6; ++j) {
         const double d = data.a[i](j) - a_mean[static_cast<std::size_t>(j)];
@@ -298,7 +307,8 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
       for (int k = 0; k < m; ++k)
         for (int d = 0; d < 3; ++d) {
           const auto e = static_cast<std::size_t>(3 * k + d);
-          ya[i * static_cast<std::size_t>(3 * m) + e] = static_cast<float>((target(i, k, d) - y_mean[e]) / y_scale);
+          ya[i * static_cast<std::size_t>(3 * m) + e] =
+              static_cast<float>((target(i, k, d) - y_mean[e]) / y_scale);
         }
     }
     const auto ni = static_cast<std::int64_t>(n);
@@ -329,7 +339,8 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     std::vector<torch::Tensor> best_params;
     int best_epoch = 0, epoch = 0;
     for (epoch = 1; epoch <= o.epochs; ++epoch) {
-      for (std::size_t i = n_train - 1; i > 0; --i) std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
+      for (std::size_t i = n_train - 1; i > 0; --i)
+        std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
       const torch::Tensor order = torch::from_blob(perm.data(), {nt}, torch::kLong);
       double train_sum = 0.0;
       std::int64_t batches = 0;
@@ -378,7 +389,9 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
         if (me.ok) errs.push_back(1e3 * me.rms_m);
       } else {
         double s2 = 0.0;
-        for (int k = 0; k < m; ++k) s2 += (pts[static_cast<std::size_t>(k)] - data.shapes[i][static_cast<std::size_t>(k)]).squaredNorm();
+        for (int k = 0; k < m; ++k)
+          s2 +=
+              (pts[static_cast<std::size_t>(k)] - data.shapes[i][static_cast<std::size_t>(k)]).squaredNorm();
         errs.push_back(1e3 * std::sqrt(s2 / m));
       }
     }
@@ -426,7 +439,8 @@ std::optional<std::string> Model::save(const std::string& path) const {
   return std::nullopt;
 }
 
-std::unique_ptr<Model> Model::load(const std::string& path, std::string& error, std::optional<ModelKind> expected) {
+std::unique_ptr<Model> Model::load(const std::string& path, std::string& error,
+                                   std::optional<ModelKind> expected) {
   const std::string where = "model '" + path + "': ";
   if (!std::ifstream(path)) {
     error = where + "cannot read the file";
@@ -458,8 +472,8 @@ std::unique_ptr<Model> Model::load(const std::string& path, std::string& error, 
       return nullptr;
     }
     if (j.value("version", 0) != kVersion) {
-      error = where + "metadata version " + j.value("version", nlohmann::json(nullptr)).dump() + " (expected " +
-              std::to_string(kVersion) + ")";
+      error = where + "metadata version " + j.value("version", nlohmann::json(nullptr)).dump() +
+              " (expected " + std::to_string(kVersion) + ")";
       return nullptr;
     }
     const auto kind = parse_kind(j.value("kind", ""));
@@ -473,15 +487,17 @@ std::unique_ptr<Model> Model::load(const std::string& path, std::string& error, 
     }
     auto number_array = [&j](const char* key, std::size_t size) {
       if (!j.contains(key) || !j[key].is_array() || j[key].size() != size) return false;
-      return std::all_of(j[key].begin(), j[key].end(),
-                         [](const nlohmann::json& x) { return x.is_number() && std::isfinite(x.get<double>()); });
+      return std::all_of(j[key].begin(), j[key].end(), [](const nlohmann::json& x) {
+        return x.is_number() && std::isfinite(x.get<double>());
+      });
     };
     const int m = j.value("points", 0);
     const int hidden = j.value("hidden", 0);
     const bool conv = *kind == ModelKind::kDcnn || *kind == ModelKind::kSncae;
-    if (m < 8 || m > 4096 || (conv && m % 4 != 0) || hidden < 1 || hidden > 4096 || !number_array("a_mean", 6) ||
-        !number_array("a_std", 6) || !number_array("y_mean", static_cast<std::size_t>(3 * m)) ||
-        !j.contains("y_scale") || !j["y_scale"].is_number() || !(j["y_scale"].get<double>() > 0.0)) {
+    if (m < 8 || m > 4096 || (conv && m % 4 != 0) || hidden < 1 || hidden > 4096 ||
+        !number_array("a_mean", 6) || !number_array("a_std", 6) ||
+        !number_array("y_mean", static_cast<std::size_t>(3 * m)) || !j.contains("y_scale") ||
+        !j["y_scale"].is_number() || !(j["y_scale"].get<double>() > 0.0)) {
       error = where + "metadata: bad points, hidden or normalisation";
       return nullptr;
     }
@@ -513,7 +529,8 @@ bool Model::predict(const Vec6& a, const std::vector<Vec3>* physics, std::vector
     return false;
   }
   const bool hybrid = im.kind == ModelKind::kHybrid;
-  if (hybrid && (physics == nullptr || static_cast<int>(physics->size()) != im.m || !finite_points(*physics))) {
+  if (hybrid &&
+      (physics == nullptr || static_cast<int>(physics->size()) != im.m || !finite_points(*physics))) {
     error = "hybrid: needs a finite physics shape of " + std::to_string(im.m) + " points";
     return false;
   }
@@ -521,7 +538,8 @@ bool Model::predict(const Vec6& a, const std::vector<Vec3>* physics, std::vector
     torch::NoGradGuard g;
     float x[6];
     for (int j = 0; j < 6; ++j)
-      x[j] = static_cast<float>((a(j) - im.a_mean[static_cast<std::size_t>(j)]) / im.a_std[static_cast<std::size_t>(j)]);
+      x[j] = static_cast<float>((a(j) - im.a_mean[static_cast<std::size_t>(j)]) /
+                                im.a_std[static_cast<std::size_t>(j)]);
     const torch::Tensor y = im.net->decode(torch::from_blob(x, {1, 6}, torch::kFloat)).contiguous();
     const float* yp = y.data_ptr<float>();
     out.resize(static_cast<std::size_t>(im.m));
@@ -563,7 +581,8 @@ bool Model::encode(const std::vector<Vec3>& shape, Vec6& a, std::string& error) 
         const auto e = static_cast<std::size_t>(3 * k + d);
         y[e] = static_cast<float>((shape[static_cast<std::size_t>(k)](d) - im.y_mean[e]) / im.y_scale);
       }
-    const torch::Tensor z = im.net->encode(torch::from_blob(y.data(), {1, 3 * im.m}, torch::kFloat)).contiguous();
+    const torch::Tensor z =
+        im.net->encode(torch::from_blob(y.data(), {1, 3 * im.m}, torch::kFloat)).contiguous();
     const float* zp = z.data_ptr<float>();
     for (int j = 0; j < 6; ++j)
       a(j) = im.a_mean[static_cast<std::size_t>(j)] +

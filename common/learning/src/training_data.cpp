@@ -68,8 +68,8 @@ std::optional<std::string> read_curve_points(const std::string& path,
     const auto cells = split(line);
     const std::string where = "'" + path + "' line " + std::to_string(lineno) + ": ";
     if (cells.size() != header.size())
-      return where + std::to_string(cells.size()) + " columns, the header has " + std::to_string(header.size()) +
-             " (torn or malformed row)";
+      return where + std::to_string(cells.size()) + " columns, the header has " +
+             std::to_string(header.size()) + " (torn or malformed row)";
     double idx = 0;
     if (!parse_cell(cells[sample->second], idx) || !std::isfinite(idx) || std::floor(idx) != idx)
       return where + "column 'sample' is not an integer ('" + cells[sample->second] + "')";

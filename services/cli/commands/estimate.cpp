@@ -96,8 +96,8 @@ void check_model_calibration(const nlohmann::json& meta, const std::string& cali
   const auto hash = learning::hash_file(calibration);
   if (!hash) throw BadInput("--calibration: cannot read '" + calibration + "'");
   if (*hash != cal.value("hash", ""))
-    throw BadInput("--calibration: '" + calibration + "' differs from the model's training calibration '" + file +
-                   "'");
+    throw BadInput("--calibration: '" + calibration + "' differs from the model's training calibration '" +
+                   file + "'");
 }
 #endif
 
@@ -116,7 +116,9 @@ int run(const Options& o) {
   if (learned) {
     if (o.model_file.empty()) throw BadInput("--backend learned needs --model FILE (ftwire learn train)");
 #ifndef FTWIRE_HAVE_LEARNING
-    throw BadInput("--backend learned: not available in this build (configured without LibTorch: FTWIRE_WITH_TORCH=OFF)");
+    throw BadInput(
+        "--backend learned: not available in this build (configured without LibTorch: "
+        "FTWIRE_WITH_TORCH=OFF)");
 #endif
     if (!o.wire_preset.empty() || !o.c_text.empty() || !o.length_text.empty())
       throw BadInput("--wire/--c/--length: a learned model carries its wire parameters");

@@ -96,7 +96,8 @@ int train(const Options& o) {
     throw BadInput("--physics: unknown backend '" + o.physics + "' (expected: analytic, loaded)");
   if (o.physics == "loaded") {
     if (o.gravity_text.empty() || o.rho_a_text.empty())
-      throw BadInput("--physics loaded needs --gravity gx,gy,gz (m/s², base wire frame) and --rho-a X (kg/m)");
+      throw BadInput(
+          "--physics loaded needs --gravity gx,gy,gz (m/s², base wire frame) and --rho-a X (kg/m)");
     const auto g = parse_list(o.gravity_text, "--gravity", 3, "components gx,gy,gz (m/s², base wire frame)");
     const double rho_a = parse_number(o.rho_a_text, "--rho-a");
     if (!(rho_a >= 0.0)) throw BadInput("--rho-a: must be >= 0 (kg/m)");
@@ -114,7 +115,8 @@ int train(const Options& o) {
   if (!o.calibration.empty()) {
     calibration = sensing::load_calibration(o.calibration, error);
     if (!calibration) throw BadInput(error);
-    cal_meta = {{"file", o.calibration}, {"type", calibration->type()},
+    cal_meta = {{"file", o.calibration},
+                {"type", calibration->type()},
                 {"hash", learning::hash_file(o.calibration).value_or("")}};
   }
 
@@ -129,7 +131,8 @@ int train(const Options& o) {
       std::map<std::int64_t, std::vector<geometry::Vec3>> curves;
       if (auto e = learning::read_curve_points(csv, curves)) throw BadInput(*e);
       if (curves.empty()) throw BadInput("'" + csv + "': no data rows");
-      backend = learning::physics_from_metadata(nlohmann::json{{"physics", physics}}, wire, static_cast<int>(curves.begin()->second.size()), error);
+      backend = learning::physics_from_metadata(nlohmann::json{{"physics", physics}}, wire,
+                                                static_cast<int>(curves.begin()->second.size()), error);
       if (!backend) throw BadInput(error);
     }
     if (auto e = learning::build_training_set(csv, range, calibration.get(), backend.get(), part, info))
@@ -137,8 +140,9 @@ int train(const Options& o) {
     for (const auto& s : info.skipped) std::cerr << "ftwire learn train: " << csv << ": " << s << "\n";
     skipped += info.skipped.size();
     if (!data.a.empty() && part.shapes[0].size() != data.shapes[0].size())
-      throw BadInput("'" + csv + "': " + std::to_string(part.shapes[0].size()) + " curve points per sample, " +
-                     o.from[0] + " has " + std::to_string(data.shapes[0].size()));
+      throw BadInput("'" + csv + "': " + std::to_string(part.shapes[0].size()) +
+                     " curve points per sample, " + o.from[0] + " has " +
+                     std::to_string(data.shapes[0].size()));
     data.a.insert(data.a.end(), part.a.begin(), part.a.end());
     data.shapes.insert(data.shapes.end(), part.shapes.begin(), part.shapes.end());
     data.physics.insert(data.physics.end(), part.physics.begin(), part.physics.end());
@@ -196,14 +200,17 @@ std::function<int()> setup_learn(CLI::App& app) {
   app.require_subcommand(1);
   auto* t = app.add_subcommand("train", "train a model on recordings (shared/data layout)");
   t->add_option("--model", o->model, "model kind: fcnn, dcnn, sncae, hybrid");
-  t->add_option("--from", o->from, "recording CSV(s): sample, tau_x..f_z, m<k>_x/y/z, p<k>_x/y/z")->expected(1, -1);
+  t->add_option("--from", o->from, "recording CSV(s): sample, tau_x..f_z, m<k>_x/y/z, p<k>_x/y/z")
+      ->expected(1, -1);
   t->add_option("--out", o->out, "model file to write");
   t->add_option("--wire", o->wire_preset, "wire model preset (c, L), e.g. nitinol-2mm-820");
   t->add_option("--c", o->c_text, "wire stiffness c1,c2,c3 (N·m²)");
   t->add_option("--length", o->length_text, "wire length L (m)");
-  t->add_option("--calibration", o->calibration, "calibration applied to the wrench first (ftwire calibrate[-shape])");
+  t->add_option("--calibration", o->calibration,
+                "calibration applied to the wrench first (ftwire calibrate[-shape])");
   t->add_option("--physics", o->physics, "hybrid: physics backend, analytic (default) or loaded");
-  t->add_option("--gravity", o->gravity_text, "hybrid, loaded: gravity gx,gy,gz in the base wire frame (m/s²)");
+  t->add_option("--gravity", o->gravity_text,
+                "hybrid, loaded: gravity gx,gy,gz in the base wire frame (m/s²)");
   t->add_option("--rho-a", o->rho_a_text, "hybrid, loaded: line density (kg/m)");
   t->add_option("--range", o->range_text, "only samples with index in FIRST:LAST (several: A:B,C:D)");
   t->add_option("--seed", o->seed_text, "random seed (default 0)");

@@ -87,8 +87,8 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
 
   // In sample, the learned shape is far better than the raw-wrench analytic estimate (> 100 mm
   // median: README) and than a mean shape (the wire moves by decimetres in this recording).
-  const CliRun e = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model, "--range",
-                            "0:254"});
+  const CliRun e =
+      run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model, "--range", "0:254"});
   ASSERT_EQ(e.rc, 0) << e.err;
   const auto s = last_json(e.out);
   keys.clear();
@@ -102,13 +102,13 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
 
   // The same seed gives the same model (one thread): the same estimate.
   const std::string again = dir_ + "/again.pt";
-  ASSERT_EQ(run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--range", "0:299", "--epochs",
-                          "60", "--seed", "3", "--out", again},
+  ASSERT_EQ(run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--range", "0:299",
+                          "--epochs", "60", "--seed", "3", "--out", again},
                          kWire))
                 .rc,
             0);
-  const CliRun e2 = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", again, "--range",
-                             "0:254"});
+  const CliRun e2 =
+      run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", again, "--range", "0:254"});
   ASSERT_EQ(e2.rc, 0) << e2.err;
   EXPECT_EQ(last_json(e2.out)["median_mm"], s["median_mm"]);
 
@@ -125,22 +125,27 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
                           R"("gain":[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],)"
                           R"([0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]],"offset":[0,0,0,0,0,0]})";
   }
-  refused(run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model, "--calibration", cal}),
-          "uncalibrated");
+  refused(
+      run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model, "--calibration", cal}),
+      "uncalibrated");
   refused(run_cli(with({"estimate", "--from", kData, "--backend", "learned", "--model", model}, kWire)),
           "carries its wire");
   const std::string bad = dir_ + "/bad.pt";
   std::ofstream(bad) << "not a model\n";
-  refused(run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", bad}), "not a LibTorch archive");
+  refused(run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", bad}),
+          "not a LibTorch archive");
   refused(run_cli({"estimate", "--from", kData, "--backend", "learned"}), "--model FILE");
-  refused(run_cli(with({"learn", "train", "--model", "lambda", "--from", kData, "--out", bad}, kWire)), "lambda");
+  refused(run_cli(with({"learn", "train", "--model", "lambda", "--from", kData, "--out", bad}, kWire)),
+          "lambda");
   refused(run_cli(with({"learn", "train", "--model", "resnet", "--from", kData, "--out", bad}, kWire)),
           "unknown kind");
-  refused(run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--out", bad, "--val-block", "0.9"},
-                       kWire)),
-          "--val-block");
-  refused(run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--out", bad, "--physics", "loaded"},
-                       kWire)),
+  refused(
+      run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--out", bad, "--val-block", "0.9"},
+                   kWire)),
+      "--val-block");
+  refused(run_cli(with(
+              {"learn", "train", "--model", "fcnn", "--from", kData, "--out", bad, "--physics", "loaded"},
+              kWire)),
           "--gravity");
 }
 
@@ -149,7 +154,7 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
 TEST_F(LearnE2e, HybridRecordsItsCalibration) {
   const std::string cal = dir_ + "/cal.json";
   std::ofstream(cal) << R"({"format":"ftwire-calibration","version":1,"type":"linear",)"
-                          R"("gain":[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],)"
+                        R"("gain":[[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],)"
                         R"([0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]],"offset":[0,0,0,0,0,0]})";
   const std::string model = dir_ + "/hybrid.pt";
   const CliRun tr = run_cli(with({"learn", "train", "--model", "hybrid", "--from", kData, "--range", "0:99",
@@ -157,8 +162,8 @@ TEST_F(LearnE2e, HybridRecordsItsCalibration) {
                                  kWire));
   ASSERT_EQ(tr.rc, 0) << tr.err;
   EXPECT_EQ(last_json(tr.out)["model"], "hybrid");
-  const CliRun ok = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model, "--calibration",
-                             cal, "--range", "0:20"});
+  const CliRun ok = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model,
+                             "--calibration", cal, "--range", "0:20"});
   ASSERT_EQ(ok.rc, 0) << ok.err;
   EXPECT_EQ(last_json(ok.out)["samples"], 21);
   const CliRun missing = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model});
@@ -169,8 +174,8 @@ TEST_F(LearnE2e, HybridRecordsItsCalibration) {
   std::ofstream(other) << R"({"format":"ftwire-calibration","version":1,"type":"linear",)"
                           R"("gain":[[2,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],)"
                           R"([0,0,0,1,0,0],[0,0,0,0,1,0],[0,0,0,0,0,1]],"offset":[0,0,0,0,0,0]})";
-  const CliRun wrong = run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", model,
-                                "--calibration", other});
+  const CliRun wrong = run_cli(
+      {"estimate", "--from", kData, "--backend", "learned", "--model", model, "--calibration", other});
   EXPECT_EQ(wrong.rc, 2);
   EXPECT_NE(wrong.err.find("differs"), std::string::npos) << wrong.err;
 }

@@ -16,8 +16,8 @@ class LearnedBackend final : public estimation::ShapeBackend {
  public:
   /// Loads `path`. nullptr and a one-line `error` for a bad file, or metadata without valid
   /// wire parameters / physics backend. `options.points` ≥ 2 output points.
-  static std::unique_ptr<LearnedBackend> load(const std::string& path, const estimation::ShapeOptions& options,
-                                              std::string& error);
+  static std::unique_ptr<LearnedBackend> load(const std::string& path,
+                                              const estimation::ShapeOptions& options, std::string& error);
   ~LearnedBackend() override;
 
   [[nodiscard]] std::string model() const override;

@@ -54,24 +54,24 @@ struct TrainingSet {
 
 struct TrainOptions {
   ModelKind kind = ModelKind::kFcnn;
-  std::uint64_t seed = 0;        ///< torch::manual_seed and the mini-batch order
-  int epochs = 800;              ///< maximum number of epochs
-  int patience = 80;             ///< early stopping: epochs without a better validation loss
-  double val_fraction = 0.15;    ///< contiguous validation block at the end, in (0, 0.5]
-  int batch = 32;                ///< mini-batch size
-  double learning_rate = 1e-3;   ///< Adam
-  double weight_decay = 1e-5;    ///< Adam (L2)
-  int hidden = 128;              ///< width of the hidden layers
+  std::uint64_t seed = 0;            ///< torch::manual_seed and the mini-batch order
+  int epochs = 800;                  ///< maximum number of epochs
+  int patience = 80;                 ///< early stopping: epochs without a better validation loss
+  double val_fraction = 0.15;        ///< contiguous validation block at the end, in (0, 0.5]
+  int batch = 32;                    ///< mini-batch size
+  double learning_rate = 1e-3;       ///< Adam
+  double weight_decay = 1e-5;        ///< Adam (L2)
+  int hidden = 128;                  ///< width of the hidden layers
   double sncae_latent_weight = 1.0;  ///< w of the SnCAE loss
-  int threads = 1;               ///< torch::set_num_threads (1: deterministic)
+  int threads = 1;                   ///< torch::set_num_threads (1: deterministic)
   /// Called once per epoch (epoch from 1, losses in normalised units); may be empty.
   std::function<void(int epoch, int max_epochs, double train_loss, double val_loss)> progress;
 };
 
 /// Outcome of Model::train besides the model.
 struct TrainReport {
-  int epochs = 0;             ///< epochs run (≤ options.epochs)
-  int best_epoch = 0;         ///< epoch whose weights were kept
+  int epochs = 0;      ///< epochs run (≤ options.epochs)
+  int best_epoch = 0;  ///< epoch whose weights were kept
   std::size_t train_samples = 0;
   std::size_t val_samples = 0;
   double val_median_mm = 0.0;  ///< median validation error of the kept weights, mm
