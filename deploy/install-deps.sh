@@ -10,21 +10,24 @@
 #           (what docker/Dockerfile's build stage installs; also fast-discovery-server)
 #   torch   LibTorch (FTWIRE_WITH_TORCH=ON; nothing links it today)
 #   lint    clang-format, clang-tidy
-#   test    GoogleTest, Google Benchmark
+#   test    GoogleTest, Google Benchmark; Node.js and npm (the build fetches the live view's three.js
+#           and the view tests' Foxglove client from the npm registry; an npm that came with another
+#           nodejs package counts as installed)
 #   e2e     network namespaces for deploy/launch-netns.sh, Docker engine, docker-compose (v1) and
-#           debootstrap for the e2e_compose test (docker/base-image.sh)
+#           debootstrap for the e2e_compose test (docker/base-image.sh); chromium (headless, the
+#           live-view page test)
 set -euo pipefail
 
 declare -A GROUPS_PKGS=(
   [build]="cmake ninja-build g++ pkg-config
            libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
            libeigen3-dev libsundials-dev libompl-dev libfcl-dev libccd-dev
-           libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
+           libboost-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
            libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev"
   [torch]="libtorch-dev"
   [lint]="clang-format clang-tidy"
-  [test]="libgtest-dev libgmock-dev libbenchmark-dev"
-  [e2e]="iproute2 procps docker.io docker-compose debootstrap"
+  [test]="libgtest-dev libgmock-dev libbenchmark-dev nodejs npm"
+  [e2e]="iproute2 procps docker.io docker-compose debootstrap chromium"
 )
 ALL_GROUPS=(build torch lint test e2e)
 
@@ -33,7 +36,7 @@ groups=()
 for arg in "$@"; do
   case "$arg" in
     --list) list=1 ;;
-    -h | --help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h | --help) sed -n '2,18p' "$0"; exit 0 ;;
     *)
       [[ -n "${GROUPS_PKGS[$arg]+x}" ]] || {
         echo "install-deps: unknown group '$arg' (groups: ${ALL_GROUPS[*]})" >&2
@@ -56,6 +59,7 @@ fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
+  if [[ "$p" == npm ]] && command -v npm >/dev/null 2>&1; then continue; fi
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing+=("$p")
   fi

@@ -23,6 +23,9 @@ inline constexpr int kE2ePlan = 132;             ///< tests/e2e experiment plan 
 inline constexpr int kE2eCalibrate = 133;        ///< tests/e2e calibrate
 inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-compose deployment)
 inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
+inline constexpr int kViewFoxglove = 165;        ///< tests/integration/view Foxglove client
+inline constexpr int kViewClients = 166;         ///< tests/integration/view bad and stuck clients
+inline constexpr int kViewPage = 167;            ///< tests/integration/view web page in Chromium
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 
