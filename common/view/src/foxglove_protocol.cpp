@@ -21,6 +21,15 @@ std::optional<std::uint32_t> as_id(const json& v) {
   return static_cast<std::uint32_t>(i);
 }
 
+/// The unsigned 32-bit id in field `key` of object `s`; false if absent or not such an id.
+bool field_id(const json& s, const char* key, std::uint32_t* out) {
+  if (!s.is_object() || !s.contains(key)) return false;
+  const auto v = as_id(s[key]);
+  if (!v.has_value()) return false;
+  *out = v.value();
+  return true;
+}
+
 }  // namespace
 
 std::string server_info(std::string_view name, std::string_view session_id) {
@@ -78,14 +87,14 @@ std::optional<ClientOp> parse_client_message(std::string_view text, std::string*
       return std::nullopt;
     }
     for (const auto& s : m["subscriptions"]) {
-      const auto id = s.is_object() && s.contains("id") ? as_id(s["id"]) : std::nullopt;
-      const auto ch = s.is_object() && s.contains("channelId") ? as_id(s["channelId"]) : std::nullopt;
-      if (!id || !ch) {
+      std::uint32_t id = 0;
+      std::uint32_t ch = 0;
+      if (!field_id(s, "id", &id) || !field_id(s, "channelId", &ch)) {
         if (error != nullptr)
           *error = "subscribe: each subscription needs unsigned 32-bit \"id\" and \"channelId\"";
         return std::nullopt;
       }
-      op.subscribe.emplace_back(*id, *ch);
+      op.subscribe.emplace_back(id, ch);
     }
   } else if (op.op == "unsubscribe") {
     op.kind = ClientOp::Kind::kUnsubscribe;
