@@ -1,5 +1,5 @@
 # cmake -P script: `npm install` of a package.json into NPM_DIR (at build time; the npm registry
-# is reachable in CI), then copies FILES (paths relative to NPM_DIR/node_modules, "src=>dest"
+# is reachable in CI), then copies FILES (paths relative to NPM_DIR/node_modules, "src@dest" pairs separated by commas
 # with dest relative to OUT) and writes STAMP. When npm is missing or fails the build goes on:
 # STAMP says "missing: <reason>" and whatever needs the packages skips with that reason.
 # Delete NPM_DIR to fetch again.
@@ -19,8 +19,9 @@ else()
   endif()
 endif()
 if(reason STREQUAL "")
+  string(REPLACE "," ";" FILES "${FILES}")  # pairs separated by commas
   foreach(pair ${FILES})
-    string(REPLACE "=>" ";" parts "${pair}")
+    string(REPLACE "@" ";" parts "${pair}")
     list(GET parts 0 src)
     list(GET parts 1 dest)
     if(NOT EXISTS ${NPM_DIR}/node_modules/${src})

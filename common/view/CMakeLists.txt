@@ -13,7 +13,7 @@ set(_web ${CMAKE_CURRENT_SOURCE_DIR}/web)
 add_custom_command(OUTPUT ${FTWIRE_WEB_DIR}/vendor/npm.stamp
   COMMAND ${CMAKE_COMMAND} -DNPM=${FTWIRE_NPM} -DPACKAGE_JSON=${_web}/package.json
           -DNPM_DIR=${CMAKE_BINARY_DIR}/npm/web -DOUT=${FTWIRE_WEB_DIR}/vendor
-          "-DFILES=three/build/three.module.js=>three.module.js$<SEMICOLON>three/examples/jsm/controls/OrbitControls.js=>addons/controls/OrbitControls.js"
+          "-DFILES=three/build/three.module.js@three.module.js,three/examples/jsm/controls/OrbitControls.js@addons/controls/OrbitControls.js"
           -DSTAMP=${FTWIRE_WEB_DIR}/vendor/npm.stamp -P ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
   DEPENDS ${_web}/package.json ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
   COMMENT "npm: three.js for the live-view page")
