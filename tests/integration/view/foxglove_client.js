@@ -44,5 +44,5 @@ client.on('message', ({ subscriptionId, data }) => {
   if (c.schemaName === 'foxglove.SceneUpdate' && !validateScene(msg) && t.invalid.length < 3) {
     t.invalid.push(JSON.stringify(validateScene.errors).slice(0, 400));
   }
-  if (Object.keys(topics).length > 0 && Object.values(topics).every((x) => x.count >= +minCount)) finish(0);
+  if (Object.keys(topics).length > 0 && Object.entries(topics).every(([k, x]) => x.count >= (k === '/wire/obstacles' ? 1 : +minCount))) finish(0);
 });

@@ -90,12 +90,12 @@ function compare(png, shape, c, tol = 40) {
     const dt = (f1.t - f0.t) / 1000;
     result.fps = { newData: (f1.n - f0.n) / dt, animation: (f1.all - f0.all) / dt, messages: (f1.m - f0.m) / dt };
 
-    const shot1 = PNG.sync.read(await page.screenshot({ path: path.join(outDir, 'front1.png') }));
+    const shot1 = PNG.sync.read(Buffer.from(await page.screenshot({ path: path.join(outDir, 'front1.png') })));
     result.phase1 = { estimate: compare(shot1, S.estimate1, S.colors.estimate), truth: compare(shot1, S.truth1, S.colors.truth),
       estimateAgainstShape2: compare(shot1, S.estimate2, S.colors.estimate) };
     fs.writeFileSync(path.join(outDir, 'phase1.done'), 'switch to shape 2\n');
     await sleep(1500);
-    const shot2 = PNG.sync.read(await page.screenshot({ path: path.join(outDir, 'front2.png') }));
+    const shot2 = PNG.sync.read(Buffer.from(await page.screenshot({ path: path.join(outDir, 'front2.png') })));
     result.phase2 = { estimate: compare(shot2, S.estimate2, S.colors.estimate), truth: compare(shot2, S.truth2, S.colors.truth),
       estimateAgainstShape1: compare(shot2, S.estimate1, S.colors.estimate) };
 

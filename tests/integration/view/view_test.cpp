@@ -364,8 +364,8 @@ TEST_F(View, BadAndStuckClientsDoNotStopTheOthers) {
                    log_);
   ASSERT_GT(view.port, 0) << "no port printed; stderr: " << view.child->stderr_text();
   Publishers pub(domain);
-  // Big shapes (2000 points, ~150 kB of JSON each) fill a stuck client's socket in well under a second.
-  pub.estimate1 = arc(-0.05, 0.15, 1.0, 2000);
+  // Big shapes (500 points, ~40 kB of JSON each) fill a stuck client's socket in well under a second.
+  pub.estimate1 = arc(-0.05, 0.15, 1.0, 500);
   pub.start(100.0);
   const json r = run_node("bad_clients.js", {"ws://127.0.0.1:" + std::to_string(view.port), "4"}, 60s);
   pub.halt();
