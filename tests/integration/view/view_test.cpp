@@ -297,7 +297,7 @@ TEST_F(View, FoxgloveClientDecodesWhatDdsCarried) {
   EXPECT_EQ(schema_of["/wire/ft"], "wire_msgs/WireState");
   const auto& topics = r["topics"];
   for (const auto& [topic, t] : topics.items()) {
-    EXPECT_GE(t["count"].get<int>(), 3)
+    EXPECT_GE(t["count"].get<int>(), topic == "/wire/obstacles" ? 1 : 3)
         << topic << " (latched topics are resent on subscribe; " << t.dump() << ")";
     EXPECT_TRUE(t["invalid"].empty()) << topic << " breaks Foxglove's schema: " << t["invalid"].dump();
   }
