@@ -15,6 +15,7 @@ set(requires_demo sim)
 set(requires_experiment sim)
 set(requires_experiment_control sim)
 set(requires_experiment_plan planning)
+set(requires_view view)
 set(commands "")
 foreach(file ${FTWIRE_CLI_COMMANDS})
   get_filename_component(cmd ${file} NAME_WE)
@@ -28,7 +29,7 @@ if(NOT TARGET ftwire_sim)  # every experiment runs the simulated system
 endif()
 # The CLI links every project library that exists (commands use them directly).
 set(FTWIRE_CLI_LIBS "")
-foreach(lib geometry rod sim sim_dataset dataset sensing collision planning identification control estimation process bridge learning dds config service)
+foreach(lib geometry rod sim sim_dataset dataset sensing collision planning identification control estimation process bridge view learning dds config service)
   if(TARGET ftwire_${lib})
     list(APPEND FTWIRE_CLI_LIBS ftwire::${lib})
   endif()
@@ -45,6 +46,9 @@ target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BI
 # it (the no-torch preset) they report the learned models as unavailable.
 if(TARGET ftwire_learning)
   target_compile_definitions(ftwire PRIVATE FTWIRE_HAVE_LEARNING=1)
+endif()
+if(TARGET ftwire_view_web)
+  add_dependencies(ftwire ftwire_view_web)  # `ftwire view --web` serves it from bin/../share/ftwire/web
 endif()
 install(TARGETS ftwire RUNTIME DESTINATION bin)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/dds/ DESTINATION share/ftwire/dds FILES_MATCHING PATTERN "*.xml")
