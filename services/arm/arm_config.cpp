@@ -19,6 +19,9 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "prediction",
                 "open_loop_points",
                 "stale_timeout",
+                "feedback_deadline",
+                "command_timeout",
+                "command_refresh",
                 "settle_timeout",
                 "start_timeout",
                 "linear_speed",
@@ -72,6 +75,12 @@ ArmConfig read_arm_config(const config::Config& s) {
   }
   k.open_loop_points = static_cast<int>(s.number("open_loop_points", k.open_loop_points, 2, 10000));
   c.stale_timeout_s = s.number("stale_timeout", c.stale_timeout_s, 0.01, 60.0);
+  c.feedback_deadline_s = s.number("feedback_deadline", c.feedback_deadline_s, 0.0, 60.0);
+  c.command_timeout_s = s.number("command_timeout", c.command_timeout_s, 0.0, 60.0);
+  c.command_refresh_s = s.number("command_refresh", c.command_refresh_s, 0.001, 60.0);
+  if (c.command_timeout_s > 0.0 && c.command_refresh_s >= c.command_timeout_s)
+    throw s.error("command_refresh",
+                  "must be shorter than command_timeout (" + std::to_string(c.command_timeout_s) + " s)");
   c.settle_timeout_s = s.number("settle_timeout", c.settle_timeout_s, 0.01, 600.0);
   c.start_timeout_s = s.number("start_timeout", c.start_timeout_s, 0.01, 600.0);
   c.linear_speed = s.number("linear_speed", c.linear_speed, 0.0, 10.0);

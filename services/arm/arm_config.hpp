@@ -11,11 +11,19 @@ namespace ftwire::arm {
 struct ArmConfig {
   control::ControllerConfig controller;  ///< gain, limits, averaging, ε, budget, workspace, prediction
   double stale_timeout_s = 0.5;          ///< no valid WireState for this long during a task → stop "stale"
-  double settle_timeout_s = 10.0;        ///< a command not settled (ArmState) within this → fail "driver"
-  double start_timeout_s = 5.0;          ///< no ArmState at all within this after a request → fail "driver"
-  double linear_speed = 0.0;             ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
-  double angular_speed = 0.0;            ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
-  rod::WireParams wire;                  ///< model η until a WireParams sample arrives (latched topic)
+  /// While a command executes (sent, not yet settled) and the arm reports its state, valid
+  /// WireStates must keep coming: none for this long → hold at once, stop "stale" (0 = only
+  /// stale_timeout). One command deadline: the arm must not move blind on dead feedback.
+  double feedback_deadline_s = 0.08;
+  /// GripperCommand.refresh_timeout: the arm driver halts a motion when neither a refresh nor a
+  /// new command arrives within this (a dead controller stops the arm); 0 = no watchdog.
+  double command_timeout_s = 0.1;
+  double command_refresh_s = 0.025;  ///< re-send period of the executing command (refresh)
+  double settle_timeout_s = 10.0;    ///< a command not settled (ArmState) within this → fail "driver"
+  double start_timeout_s = 5.0;      ///< no ArmState at all within this after a request → fail "driver"
+  double linear_speed = 0.0;         ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
+  double angular_speed = 0.0;        ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
+  rod::WireParams wire;              ///< model η until a WireParams sample arrives (latched topic)
   /// Adopt only WireParams flagged converged: an unconverged estimate (few samples, a parameter
   /// at its bound, two updates that disagree) would drive the arm with a wrong model.
   bool require_converged_params = true;

@@ -77,7 +77,7 @@ void ArmService::start(service::Context& ctx) {
   auto p = ctx.participant;
   status_pub_ = std::make_unique<dds::Publisher<wire_msgs::msg::TaskStatusPubSubType>>(
       p, dds::topics::kTaskStatus, dds::Role::kReliable);
-  driver_ = std::make_unique<DdsArmDriver>(p, cfg_.linear_speed, cfg_.angular_speed,
+  driver_ = std::make_unique<DdsArmDriver>(p, cfg_.linear_speed, cfg_.angular_speed, cfg_.command_timeout_s,
                                            [this](const wire_msgs::msg::ArmState& m) { on_arm_state(m); });
   wire_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>>(
       p, dds::topics::kWireState, dds::Role::kSensorStream,
@@ -94,9 +94,10 @@ void ArmService::start(service::Context& ctx) {
       [this](const Request& r, const dds::SampleMeta&) { on_request(r); });
   const auto& k = cfg_.controller;
   spdlog::info(
-      "ftwire-arm: K = {}, eps = {}, n = {}, step <= {} m / {} rad, budget {} steps, stale after {} s",
+      "ftwire-arm: K = {}, eps = {}, n = {}, step <= {} m / {} rad, budget {} steps, stale after {} s "
+      "({} s while moving), command refresh {} s / timeout {} s",
       k.gain, k.tolerance, k.samples, k.limits.max_translation, k.limits.max_rotation, k.max_steps,
-      cfg_.stale_timeout_s);
+      cfg_.stale_timeout_s, cfg_.feedback_deadline_s, cfg_.command_refresh_s, cfg_.command_timeout_s);
 }
 
 bool ArmService::tick(service::Context& /*ctx*/) { return true; }
@@ -233,8 +234,29 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
   const std::int64_t t0 = steady_ns();
   const auto settle_ns = static_cast<std::int64_t>(cfg_.settle_timeout_s * 1e9);
   const auto start_ns = static_cast<std::int64_t>(cfg_.start_timeout_s * 1e9);
+  const auto deadline_ns = static_cast<std::int64_t>(cfg_.feedback_deadline_s * 1e9);
+  const auto refresh_ns = static_cast<std::int64_t>(cfg_.command_refresh_s * 1e9);
+  std::int64_t refreshed_ns = t0;
   while (true) {
     const std::int64_t now = steady_ns();
+    // A command executes: keep the arm's watchdog fed, and never let it move on dead feedback —
+    // valid wire states must keep coming while the arm still reports its state (a stalled
+    // simulator stalls both streams and moves nothing; the stale rule below covers that).
+    const bool executing = gate_.waiting_ns(now) > 0;
+    if (executing && cfg_.command_timeout_s > 0.0 && now - refreshed_ns >= refresh_ns) {
+      refreshed_ns = now;
+      lock.unlock();
+      driver_->refresh();
+      lock.lock();
+      continue;
+    }
+    if (executing && deadline_ns > 0 && last_arm_ns_ && now - *last_arm_ns_ <= deadline_ns &&
+        now - gate_.monitor().last_ns() > deadline_ns) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "no valid wire state for %.3f s while the arm moves (deadline %.3f s)",
+                    gate_.monitor().age_s(now), cfg_.feedback_deadline_s);
+      return Verdict{StopReason::kStale, buf};
+    }
     if (quit_) return Verdict{StopReason::kStopRequest, "ftwire-arm is shutting down"};
     if (stop_request_) return Verdict{StopReason::kStopRequest, "requested by " + stop_request_->client()};
     if (pending_) {
@@ -412,7 +434,10 @@ control::Feedback ArmService::feedback(const rod::WireParams& model, const contr
 
 void ArmService::hold() {
   if (auto s = driver_->state()) {
-    send(s->b);
+    const std::uint64_t id = next_command_id_++;
+    if (!driver_->hold(s->b, id)) spdlog::error("ftwire-arm: hold command {} was not published", id);
+    if (ctx_ != nullptr) ctx_->health->count_out();
+    last_sent_id_ = id;
   } else {
     spdlog::warn("ftwire-arm: cannot hold: no ArmState received yet");
   }

@@ -9,10 +9,11 @@
 namespace ftwire::arm {
 
 DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
-                           double angular_speed,
+                           double angular_speed, double refresh_timeout,
                            std::function<void(const wire_msgs::msg::ArmState&)> on_state)
     : linear_speed_(linear_speed),
       angular_speed_(angular_speed),
+      refresh_timeout_(refresh_timeout),
       on_state_(std::move(on_state)),
       commands_(participant, dds::topics::kGripperCommand, dds::Role::kCommand),
       states_(participant, dds::topics::kArmState, dds::Role::kSensorStream,
@@ -41,7 +42,25 @@ bool DdsArmDriver::send(const control::Pose& target, std::uint64_t command_id) {
   cmd.target(dds::to_msg(target));
   cmd.max_linear_speed(linear_speed_);
   cmd.max_angular_speed(angular_speed_);
+  cmd.refresh_timeout(refresh_timeout_);
+  last_motion_ = cmd;
   return commands_.publish(cmd);
+}
+
+bool DdsArmDriver::hold(const control::Pose& current, std::uint64_t command_id) {
+  wire_msgs::msg::GripperCommand cmd;
+  cmd.header().stamp(dds::to_msg_time(dds::now_ns()));
+  cmd.header().frame_id("base_wire");
+  cmd.request_id(command_id);
+  cmd.target(dds::to_msg(current));
+  cmd.hold(true);
+  last_motion_.reset();
+  return commands_.publish(cmd);
+}
+
+bool DdsArmDriver::refresh() {
+  if (!last_motion_) return false;
+  return commands_.publish(*last_motion_);
 }
 
 std::optional<control::DriverState> DdsArmDriver::state() const {

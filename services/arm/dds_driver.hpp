@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <mutex>
+#include <optional>
 
 #include "ftwire/control/driver.hpp"
 #include "ftwire/dds/publisher.hpp"
@@ -15,15 +16,26 @@ namespace ftwire::arm {
 
 class DdsArmDriver : public control::Driver {
  public:
-  /// `on_state` is called on the middleware thread for every ArmState.
+  /// `on_state` is called on the middleware thread for every ArmState; `refresh_timeout` (s) goes
+  /// out in every motion command: the arm halts it unless refresh() or a new command follows
+  /// within that time (0 = no watchdog).
   DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
-               double angular_speed, std::function<void(const wire_msgs::msg::ArmState&)> on_state);
+               double angular_speed, double refresh_timeout,
+               std::function<void(const wire_msgs::msg::ArmState&)> on_state);
   bool send(const control::Pose& target, std::uint64_t command_id) override;
+  /// A hold command: the arm stops where it is now (`current`: its last reported pose, sent
+  /// for the record; the arm ignores it).
+  bool hold(const control::Pose& current, std::uint64_t command_id);
+  /// Re-sends the last motion command unchanged (same id): the arm's watchdog sees the
+  /// controller alive. Nothing after a hold or before the first command.
+  bool refresh();
   [[nodiscard]] std::optional<control::DriverState> state() const override;
 
  private:
   double linear_speed_;
   double angular_speed_;
+  double refresh_timeout_;
+  std::optional<wire_msgs::msg::GripperCommand> last_motion_;  ///< the command refresh() re-sends
   std::function<void(const wire_msgs::msg::ArmState&)> on_state_;
   mutable std::mutex mutex_;
   std::optional<control::DriverState> state_;

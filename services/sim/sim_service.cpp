@@ -4,6 +4,8 @@
 #include <wire_msgs/msg/Event.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
 #include "ftwire/bridge/scene.hpp"
 #include "ftwire/dds/convert.hpp"
@@ -27,6 +29,16 @@ std::uint8_t event_kind(sim::EventType t) {
     default:
       return C::INFO;
   }
+}
+
+/// Exactly the same pose message (a refresh re-sends the command unchanged).
+bool same_pose(const geometry_msgs::msg::Pose& x, const geometry_msgs::msg::Pose& y) {
+  const auto& p = x.position();
+  const auto& q = y.position();
+  const auto& r = x.orientation();
+  const auto& o = y.orientation();
+  return p.x() == q.x() && p.y() == q.y() && p.z() == q.z() && r.x() == o.x() && r.y() == o.y() &&
+         r.z() == o.z() && r.w() == o.w();
 }
 }  // namespace
 
@@ -195,12 +207,36 @@ void SimService::advance(int n) {
       ctx_->health->set_error("scene refused: " + error);
     }
   }
+  const auto now = std::chrono::steady_clock::now();
   for (const auto& c : commands) {
-    const auto pose = dds::from_msg(c.target());
-    const auto result = world_->command(pose);
+    last_command_rx_ = now;
+    if (!c.hold() && last_motion_ && c.request_id() == last_motion_->request_id() &&
+        same_pose(c.target(), last_motion_->target()))
+      continue;  // a refresh of the last motion command: its controller is alive
     last_command_id_ = c.request_id();
+    watchdog_s_ = 0.0;
+    if (c.hold()) {
+      world_->hold();
+      arm_status_ = "ok";
+      continue;
+    }
+    last_motion_ = c;
+    const auto result = world_->command(dds::from_msg(c.target()));
     arm_status_ = result.accepted ? "ok" : "refused: " + result.reason;
+    if (result.accepted && std::isfinite(c.refresh_timeout()) && c.refresh_timeout() > 0.0)
+      watchdog_s_ = c.refresh_timeout();
     if (!result.accepted) spdlog::warn("command {} refused: {}", c.request_id(), result.reason);
+  }
+  // The commander went silent during a motion (dead or cut off): stop where the arm is.
+  if (watchdog_s_ > 0.0 && mode_ == Mode::kRealtime && world_->arm_state().moving &&
+      now - last_command_rx_ > std::chrono::duration<double>(watchdog_s_)) {
+    char why[128];
+    std::snprintf(why, sizeof why, "halted: command %llu not refreshed within %.3f s",
+                  static_cast<unsigned long long>(last_command_id_), watchdog_s_);
+    world_->hold();
+    arm_status_ = why;
+    spdlog::warn("{}", why);
+    watchdog_s_ = 0.0;
   }
   for (int i = 0; i < n; ++i) {
     world_->step(tick_s_);

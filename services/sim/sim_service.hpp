@@ -16,6 +16,7 @@
 #include <wire_msgs/msg/ServiceCommandPubSubTypes.h>
 #include <wire_msgs/msg/WireTruthPubSubTypes.h>
 
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <memory>
@@ -77,6 +78,12 @@ class SimService : public service::Service {
   std::optional<wire_msgs::msg::Scene> pending_scene_;
   std::deque<wire_msgs::msg::ServiceCommand> pending_steps_;  ///< lockstep `step n` requests
   std::uint64_t last_command_id_ = 0;
+  /// The last motion command: a sample with its id and target is a refresh, not a new command.
+  std::optional<wire_msgs::msg::GripperCommand> last_motion_;
+  /// Watchdog of the executing motion (its refresh_timeout, s; 0 = none): halt when neither a
+  /// refresh nor a new command arrived for that long (wall clock).
+  double watchdog_s_ = 0.0;
+  std::chrono::steady_clock::time_point last_command_rx_{};
   std::string arm_status_ = "ok";
   double since_truth_s_ = 1e9;
   std::thread thread_;

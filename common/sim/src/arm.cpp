@@ -141,6 +141,13 @@ Pose Arm::advance(double dt) {
   return state_.b;
 }
 
+void Arm::halt() {
+  state_.target = state_.b;
+  state_.goal = state_.b;
+  state_.moving = false;
+  progress_ = 1.0;
+}
+
 void Arm::block(const Pose& b, const std::string& reason) {
   state_.b = b;
   state_.moving = false;

@@ -158,6 +158,12 @@ CommandResult World::command(const Pose& b_target) {
   return r;
 }
 
+void World::hold() {
+  Impl& m = *impl_;
+  m.arm.halt();
+  m.goal_pending = false;
+}
+
 #if FTWIRE_SIM_HAVE_COLLISION
 void World::set_scene(const collision::Scene& scene) {
   if (auto e = scene.validate()) throw std::invalid_argument("scene: " + *e);

@@ -54,6 +54,7 @@
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/world.hpp"
 #include "system/experiments.hpp"
+#include "system/pairs.hpp"
 #include "system/shape_error.hpp"
 #include "system/stats.hpp"
 #include "system/system.hpp"
@@ -90,25 +91,6 @@ struct ControlOptions {
 };
 
 using Pair = control::ExperimentPair;
-
-/// Pairs around the simulator's default start pose (p = (0.6, 0.1, 0)·L, R = Rz(−0.6)): starts
-/// within ±0.1 m / ±0.4 rad per axis of it, goals within ±0.05 m / ±0.25 rad of the start (as
-/// the demo's goals), chosen with the true parameters, gravity-free — the same pairs for every
-/// condition (control::random_pairs).
-std::vector<Pair> make_pairs(const sim::Wire& w, int n, std::uint64_t seed) {
-  rod::WireParams p;
-  p.c = w.c;
-  p.L = w.L;
-  Pose b_ref = Pose::Identity();
-  b_ref.linear() = Eigen::AngleAxisd(-0.6, geometry::Vec3::UnitZ()).toRotationMatrix();
-  b_ref.translation() = geometry::Vec3(0.6, 0.1, 0.0) * w.L;
-  const auto eq = sim::solve_gravity_free(w, b_ref);
-  if (!eq.converged) throw system::Abort("no gravity-free equilibrium at the reference pose: " + eq.error);
-  std::string error;
-  auto pairs = control::random_pairs(p, b_ref, eq.a, n, seed, control::PairOptions{}, &error);
-  if (!pairs) throw system::Abort(error);
-  return *pairs;
-}
 
 struct Trial {
   int pair = 0;
@@ -245,7 +227,7 @@ int ControlExperiment::run() {
   sim::Wire w;
   try {
     w = sim::preset(opt_.preset);
-    pairs = make_pairs(w, opt_.pairs, opt_.seed);
+    pairs = system::make_pairs(w, opt_.pairs, opt_.seed);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ftwire experiment control: %s\n", e.what());
     return 2;

@@ -47,7 +47,7 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
      << "dds: {domain_id: " << domain << "}\n"
      << "ftwire-sim:\n  mode: " << c.sim_mode << "\n  tick: 0.01\n"
      << (c.sim_speed != 1.0 ? "  speed: " + std::to_string(c.sim_speed) + "\n" : "")
-     << "  truth_rate_hz: 50\n"
+     << "  truth_rate_hz: " << c.truth_rate_hz << "\n"
      << "  world:\n    seed: " << c.seed << "\n    wire: {preset: " << c.preset << "}\n"
      << "    truth_points: 41\n"
      << (c.initial_b.empty() ? "" : "    initial_b: " + c.initial_b + "\n")
@@ -56,9 +56,10 @@ std::string config_yaml(const SystemConfig& c, const sim::Wire& w, int domain, c
      << (c.raw_sensor ? ""
                       : "    sensor: {cross_talk: [[1,0,0,0,0,0],[0,1,0,0,0,0],[0,0,1,0,0,0],[0,0,0,1,0,0],"
                         "[0,0,0,0,1,0],[0,0,0,0,0,1]], quadratic: [0, 0, 0, 0, 0, 0]}\n")
-     << "    arm: {max_linear_speed: 0.15, max_angular_speed: 1.0, position_noise_std: "
-     << c.arm_position_noise << ", rotation_noise_std_deg: " << c.arm_rotation_noise_deg
-     << ", noise_model: " << c.arm_noise_model << "}\n"
+     << "    arm: {max_linear_speed: " << c.arm_max_linear_speed
+     << ", max_angular_speed: " << c.arm_max_angular_speed << ", position_noise_std: " << c.arm_position_noise
+     << ", rotation_noise_std_deg: " << c.arm_rotation_noise_deg << ", noise_model: " << c.arm_noise_model
+     << "}\n"
      << "ftwire-sensing:\n  driver: sim\n  pipeline:\n"
      << "    frame: {preset: reference_hardware}\n"
      << "    gravity: {mass_kg: 0.35, cog_m: [0, 0, 0.06]}\n"

@@ -28,6 +28,9 @@ struct SystemConfig {
   /// command) or `pose_field` (a repeatable, smooth function of the commanded pose, like a real
   /// arm's calibration error; correlation 0.1 m / 30°).
   std::string arm_noise_model = "per_command";
+  double arm_max_linear_speed = 0.15;  ///< m/s, the simulated arm's speed limit
+  double arm_max_angular_speed = 1.0;  ///< rad/s
+  double truth_rate_hz = 50.0;         ///< ftwire-sim's ArmState and truth rate, Hz
   /// ftwire-shape's collision detector (unexplained wrench jumps → COLLISION events, which stop
   /// ftwire-arm). The experiments switch it off: the simulator reports true contacts itself, and
   /// the arm noise's 10 mm jumps trip the detector (measured: false stops in both experiments).

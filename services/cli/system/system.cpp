@@ -302,19 +302,33 @@ void System::wait_for_arm(std::chrono::seconds timeout) {
 
 TaskResult System::run_task(wire_msgs::msg::TaskRequest req, double timeout_s,
                             const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status) {
-  TaskResult r;
-  const auto t = std::chrono::steady_clock::now();
+  return wait_task(send_task(std::move(req)), timeout_s, on_status);
+}
+
+std::uint64_t System::send_task(wire_msgs::msg::TaskRequest req) {
   req.request_id(next_id_++);
   req.client(client_);
   if (!task_->publish(req)) throw Abort("cannot publish the task request");
+  return req.request_id();
+}
+
+TaskResult System::wait_task(std::uint64_t request_id, double timeout_s,
+                             const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status,
+                             const std::function<bool()>& poll) {
+  TaskResult r;
+  const auto t = std::chrono::steady_clock::now();
   while (true) {
     check();
     for (const auto& s : status_->take_all()) {
-      if (s.client() != client_ || s.request_id() != req.request_id()) continue;
+      if (s.client() != client_ || s.request_id() != request_id) continue;
       r.last = s;
       if (on_status) on_status(s);
     }
     if (r.last && r.last->state() >= S::SUCCEEDED) break;
+    if (poll && poll()) {
+      r.reason = "abandoned";
+      break;
+    }
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count() > timeout_s) {
       wire_msgs::msg::TaskRequest stop;
       stop.request_id(next_id_++);
@@ -325,7 +339,7 @@ TaskResult System::run_task(wire_msgs::msg::TaskRequest req, double timeout_s,
       r.reason = "timeout";
       break;
     }
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(poll ? 10ms : 20ms);
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   if (r.last) {
@@ -335,6 +349,31 @@ TaskResult System::run_task(wire_msgs::msg::TaskRequest req, double timeout_s,
     if (r.reason.empty()) r.reason = r.last->reason();
   }
   return r;
+}
+
+int System::kill_child(const std::string& name) {
+  for (std::size_t i = 0; i < children_.size(); ++i) {
+    if (children_[i].first != name) continue;
+    children_[i].second->signal(SIGKILL);
+    const int rc = children_[i].second->terminate(5s);
+    children_.erase(children_.begin() + static_cast<std::ptrdiff_t>(i));
+    killed_[name] = i;
+    return rc;
+  }
+  throw Abort("no running child " + name + " to kill");
+}
+
+void System::restart_child(const std::string& name) {
+  const auto it = killed_.find(name);
+  if (it == killed_.end()) throw Abort(name + " was not killed, cannot restart it");
+  const std::string exe = process::executable_dir() + "/" + name;
+  const int n = ++restarts_[name];
+  auto child = std::make_unique<process::ChildProcess>(
+      std::vector<std::string>{exe, "--config", dir_ + "/ftwire.yaml"}, std::vector<std::string>{},
+      dir_ + "/logs", name + "-" + std::to_string(n));
+  const std::size_t at = std::min(it->second, children_.size());
+  children_.insert(children_.begin() + static_cast<std::ptrdiff_t>(at), {name, std::move(child)});
+  killed_.erase(it);
 }
 
 void System::publish_scene(const collision::Scene& scene) {

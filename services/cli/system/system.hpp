@@ -24,6 +24,7 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -138,6 +139,24 @@ class System {
   /// sent and the result says "timeout".
   TaskResult run_task(wire_msgs::msg::TaskRequest req, double timeout_s,
                       const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status = {});
+  /// run_task in two halves: publish (returns the request id) …
+  std::uint64_t send_task(wire_msgs::msg::TaskRequest req);
+  /// … and wait. `poll` (optional) runs every 10 ms on this thread; when it returns true the wait
+  /// ends at once (no STOP sent, reason "abandoned").
+  TaskResult wait_task(std::uint64_t request_id, double timeout_s,
+                       const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status = {},
+                       const std::function<bool()>& poll = {});
+  /// SIGKILLs the child `name` (a fault), reaps it, and takes it off the supervision, so that
+  /// check() does not abort on it; returns its exit code (128 + 9). Throws Abort when unknown.
+  int kill_child(const std::string& name);
+  /// Starts a child killed by kill_child again (same command line; logs `<name>-<n>`), in its
+  /// place in the stop order.
+  void restart_child(const std::string& name);
+  /// The System's participant, for an experiment's own readers.
+  [[nodiscard]] const std::shared_ptr<dds::Participant>& participant() const { return participant_; }
+  /// The latest WireParams (latched) and how many were received so far.
+  std::optional<wire_msgs::msg::WireParams> params() { return params_->latest(); }
+  [[nodiscard]] std::uint64_t params_received() const { return params_->received(); }
   /// Publishes the scene on the latched scene topic (the simulator's obstacles).
   void publish_scene(const collision::Scene& scene);
   /// Sends a PlanRequest to ftwire-plan and waits for its result (nothing on timeout).
@@ -157,6 +176,8 @@ class System {
   std::vector<std::string> services_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::vector<std::pair<std::string, std::unique_ptr<process::ChildProcess>>> children_;
+  std::map<std::string, std::size_t> killed_;  ///< taken off by kill_child: name → place in the start order
+  std::map<std::string, int> restarts_;        ///< restarts per child (log names)
   unsigned long long next_id_ = 1;
   std::shared_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::HealthPubSubType>> health_;

@@ -113,6 +113,10 @@ class Sim {
     int n = 0;
     {
       std::lock_guard lock(mutex_);
+      // A refresh (the executing command re-sent unchanged while it runs) is not a new command.
+      if (!c.hold() && count_ > 0 && c.request_id() == pending_id_ &&
+          dds::from_msg(c.target()).isApprox(last_target_, 0.0))
+        return;
       pending_id_ = c.request_id();
       last_target_ = dds::from_msg(c.target());
       due_ = std::chrono::steady_clock::now() + 20ms;

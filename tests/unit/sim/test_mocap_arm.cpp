@@ -103,6 +103,30 @@ TEST(Arm, SpeedIsBoundedAndTheGoalIsReached) {
   EXPECT_NEAR(steps * dt, std::max(lin, 0.8 / 0.3), dt);
 }
 
+TEST(Arm, HaltStopsWhereTheGripperIsWithoutANewNoiseDraw) {
+  ArmConfig cfg;  // 10 mm / 3° noise: a hold that drew noise would move the gripper
+  cfg.max_linear_speed = 0.05;
+  Pose b0 = Pose::Identity();
+  b0.translation() = Vec3(0.4, 0, 0);
+  Arm arm(cfg, b0, Pose::Identity(), 0.82, 3);
+  Pose goal = b0;
+  goal.translation() += Vec3(0.0, 0.02, 0.0);
+  ASSERT_TRUE(arm.command(goal).accepted);
+  for (int k = 0; k < 10; ++k) arm.advance(0.01);  // 0.1 s of a ≈ 0.4 s motion
+  ASSERT_TRUE(arm.state().moving);
+  const Pose mid = arm.state().b;
+  EXPECT_GT((mid.translation() - b0.translation()).norm(), 1e-3);  // it did move
+  arm.halt();
+  EXPECT_FALSE(arm.state().moving);
+  for (int k = 0; k < 100; ++k) EXPECT_TRUE(arm.advance(0.01).isApprox(mid, 0.0));
+  EXPECT_TRUE(arm.state().target.isApprox(mid, 0.0));
+  // Not a block: the next command moves again.
+  ASSERT_TRUE(arm.command(goal).accepted);
+  EXPECT_TRUE(arm.state().moving);
+  arm.advance(0.01);
+  EXPECT_FALSE(arm.state().b.isApprox(mid, 1e-9));
+}
+
 TEST(Arm, PositioningNoiseMatchesTheConfig) {
   ArmConfig cfg;  // defaults: 10 mm, 3°
   Pose base = Pose::Identity();

@@ -58,6 +58,8 @@ class StalenessMonitor {
     return static_cast<double>(now_ns - last_ns_) * 1e-9;
   }
   [[nodiscard]] double timeout_s() const { return static_cast<double>(timeout_ns_) * 1e-9; }
+  /// Time of the last valid sample (or of reset()), ns.
+  [[nodiscard]] std::int64_t last_ns() const { return last_ns_; }
 
  private:
   std::int64_t timeout_ns_;

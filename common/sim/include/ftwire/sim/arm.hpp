@@ -77,6 +77,9 @@ class Arm {
   Pose advance(double dt);
   /// Stops and holds at `b` (collision / solver failure) until the next command.
   void block(const Pose& b, const std::string& reason);
+  /// Stops where the gripper is now (a hold command or a command timeout): the current pose
+  /// becomes target and goal; no positioning error is drawn. Not a block: the next command moves.
+  void halt();
   /// Reason a target would be refused, nothing if acceptable.
   [[nodiscard]] std::optional<std::string> check(const Pose& b_target) const;
   [[nodiscard]] const ArmState& state() const { return state_; }

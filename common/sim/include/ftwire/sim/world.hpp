@@ -114,6 +114,9 @@ class World {
   /// New gripper goal (second gripper's wire frame in the base wire frame). Refusals and
   /// acceptances are also queued as events.
   CommandResult command(const Pose& b_target);
+  /// Stops the second gripper where it is now (Arm::halt): a hold command, or the arm driver's
+  /// command timeout. The wire stays at its current equilibrium.
+  void hold();
 #if FTWIRE_SIM_HAVE_COLLISION
   /// Replaces the obstacles (poses in the base wire frame). Throws std::invalid_argument if invalid.
   void set_scene(const collision::Scene& scene);

@@ -23,6 +23,7 @@ inline constexpr int kE2ePlan = 132;             ///< tests/e2e experiment plan 
 inline constexpr int kE2eCalibrate = 133;        ///< tests/e2e calibrate
 inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-compose deployment)
 inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
+inline constexpr int kE2eFaults = 175;           ///< tests/e2e experiment faults (kill every service)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 
