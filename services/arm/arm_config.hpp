@@ -14,11 +14,11 @@ struct ArmConfig {
   /// While a command executes (sent, not yet settled) and the arm reports its state, valid
   /// WireStates must keep coming: none for this long → hold at once, stop "stale" (0 = only
   /// stale_timeout). One command deadline: the arm must not move blind on dead feedback.
-  double feedback_deadline_s = 0.08;
+  double feedback_deadline_s = 0.06;
   /// GripperCommand.refresh_timeout: the arm driver halts a motion when neither a refresh nor a
   /// new command arrives within this (a dead controller stops the arm); 0 = no watchdog.
-  double command_timeout_s = 0.1;
-  double command_refresh_s = 0.025;  ///< re-send period of the executing command (refresh)
+  double command_timeout_s = 0.075;
+  double command_refresh_s = 0.02;  ///< re-send period of the executing command (refresh)
   double settle_timeout_s = 10.0;    ///< a command not settled (ArmState) within this → fail "driver"
   double start_timeout_s = 5.0;      ///< no ArmState at all within this after a request → fail "driver"
   double linear_speed = 0.0;         ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
