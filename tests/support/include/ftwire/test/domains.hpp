@@ -26,6 +26,7 @@ inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (
 inline constexpr int kViewFoxglove = 165;        ///< tests/integration/view Foxglove client
 inline constexpr int kViewClients = 166;         ///< tests/integration/view bad and stuck clients
 inline constexpr int kViewPage = 167;            ///< tests/integration/view web page in Chromium
+inline constexpr int kE2eFaults = 175;           ///< tests/e2e experiment faults (kill every service)
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 inline constexpr int kSoak = 170;                ///< tests/soak (sensing → shape at 1 kHz, RSS and latency)
