@@ -10,7 +10,8 @@
 #           (what docker/Dockerfile's build stage installs; also fast-discovery-server)
 #   torch   LibTorch (FTWIRE_WITH_TORCH=ON; nothing links it today)
 #   lint    clang-format, clang-tidy
-#   test    GoogleTest, Google Benchmark
+#   test    GoogleTest, Google Benchmark, Cyclone DDS and its idlc (the second DDS vendor of the
+#           ROS 2 interop tests, tests/integration/ros2_interop)
 #   e2e     network namespaces for deploy/launch-netns.sh, Docker engine, docker-compose (v1) and
 #           debootstrap for the e2e_compose test (docker/base-image.sh)
 set -euo pipefail
@@ -23,7 +24,7 @@ declare -A GROUPS_PKGS=(
            libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev"
   [torch]="libtorch-dev"
   [lint]="clang-format clang-tidy"
-  [test]="libgtest-dev libgmock-dev libbenchmark-dev"
+  [test]="libgtest-dev libgmock-dev libbenchmark-dev cyclonedds-dev cyclonedds-tools"
   [e2e]="iproute2 procps docker.io docker-compose debootstrap"
 )
 ALL_GROUPS=(build torch lint test e2e)

@@ -23,4 +23,5 @@ ftwire_add_library(control
     src/fused_feedback.cpp
     src/bias_tracker.cpp
     src/fusion_config_reader.cpp
+    src/pose_command_monitor.cpp
   DEPS ftwire::rod ftwire::estimation ftwire::config ftwire::geometry Eigen3::Eigen)

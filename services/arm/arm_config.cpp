@@ -3,6 +3,53 @@
 #include "ftwire/control/fusion_config_reader.hpp"
 
 namespace ftwire::arm {
+namespace {
+
+/// [x, y, z, qw, qx, qy, qz] (m, unit quaternion) → pose.
+geometry::Pose read_offset(const config::Config& s, const std::string& key) {
+  const auto v = s.numbers(key, 7, {0, 0, 0, 1, 0, 0, 0});
+  const Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (std::abs(q.norm() - 1.0) > 1e-6)
+    throw s.error(key, "quaternion (qw, qx, qy, qz) must have norm 1 (got " + std::to_string(q.norm()) + ")");
+  geometry::Pose p = geometry::Pose::Identity();
+  p.linear() = q.normalized().toRotationMatrix();
+  p.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return p;
+}
+
+std::string read_topic(const config::Config& s, const std::string& key, const std::string& fallback) {
+  const auto t = s.get<std::string>(key, fallback);
+  if (t.empty() || t.find_first_of(" \t") != std::string::npos)
+    throw s.error(key, "must be a DDS topic name without spaces, e.g. rt/arm/pose (got '" + t + "')");
+  return t;
+}
+
+}  // namespace
+
+DriverConfig read_driver_config(const config::Config& s) {
+  s.allow_only({"type", "target_topic", "base_pose_topic", "second_pose_topic", "frame_id",
+                "base_wire_in_tool", "second_wire_in_tool", "position_tolerance", "orientation_tolerance",
+                "settle_time", "command_timeout", "pose_timeout", "republish_hz"});
+  DriverConfig d;
+  d.type = s.get<std::string>("type", d.type);
+  if (d.type != "ftwire" && d.type != "pose_stamped")
+    throw s.error("type", "must be 'ftwire' or 'pose_stamped' (got '" + d.type + "')");
+  d.target_topic = read_topic(s, "target_topic", d.target_topic);
+  d.base_pose_topic = read_topic(s, "base_pose_topic", d.base_pose_topic);
+  d.second_pose_topic = read_topic(s, "second_pose_topic", d.second_pose_topic);
+  if (d.base_pose_topic == d.second_pose_topic)
+    throw s.error("second_pose_topic", "must differ from base_pose_topic");
+  d.frame_id = s.get<std::string>("frame_id", d.frame_id);
+  d.base_wire_in_tool = read_offset(s, "base_wire_in_tool");
+  d.second_wire_in_tool = read_offset(s, "second_wire_in_tool");
+  d.position_tolerance_m = s.number("position_tolerance", d.position_tolerance_m, 1e-6, 1.0);
+  d.orientation_tolerance_rad = s.number("orientation_tolerance", d.orientation_tolerance_rad, 1e-6, 3.14159);
+  d.settle_time_s = s.number("settle_time", d.settle_time_s, 0.0, 60.0);
+  d.command_timeout_s = s.number("command_timeout", d.command_timeout_s, 0.01, 600.0);
+  d.pose_timeout_s = s.number("pose_timeout", d.pose_timeout_s, 0.001, 60.0);
+  d.republish_hz = s.number("republish_hz", d.republish_hz, 0.0, 1000.0);
+  return d;
+}
 
 ArmConfig read_arm_config(const config::Config& s) {
   s.allow_only({"gain",
@@ -33,7 +80,8 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "refine_samples",
                 "target_resolution",
                 "resolution_z",
-                "fusion"});
+                "fusion",
+                "driver"});
   ArmConfig c;
   auto& k = c.controller;
   k.gain = s.number("gain", k.gain, 1e-6, 1.999);
@@ -95,6 +143,7 @@ ArmConfig read_arm_config(const config::Config& s) {
     throw s.error("gravity_world", "must be finite, |g| <= 1000 m/s²");
   c.fusion = control::read_fusion_config(s.section("fusion"), c.fusion);
   if (auto e = k.validate()) throw s.error("gain", *e);
+  c.driver = read_driver_config(s.section("driver"));
   return c;
 }
 

@@ -1,12 +1,38 @@
 #pragma once
 /// @file Configuration of ftwire-arm (section `ftwire-arm:` of the YAML file). Keys, defaults
 /// and units are listed in services/arm/README.md; every key is optional.
+#include <string>
+
 #include "ftwire/config/config.hpp"
 #include "ftwire/control/config.hpp"
 #include "ftwire/control/fused_feedback.hpp"
+#include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/wire_params.hpp"
 
 namespace ftwire::arm {
+
+/// Which arm the controller drives (section `driver:`).
+struct DriverConfig {
+  /// `ftwire`: GripperCommand out, ArmState in (ftwire-sim, or any arm that speaks ftwire's
+  /// types). `pose_stamped`: standard ROS 2 messages only (pose_stamped_driver.hpp).
+  std::string type = "ftwire";
+  std::string target_topic =
+      "rt/arm/second/target_pose";                   ///< geometry_msgs/PoseStamped out (second tool, world)
+  std::string base_pose_topic = "rt/arm/base/pose";  ///< geometry_msgs/PoseStamped in (base tool, world)
+  std::string second_pose_topic =
+      "rt/arm/second/pose";        ///< geometry_msgs/PoseStamped in (second tool, world)
+  std::string frame_id = "world";  ///< frame of every pose; measured poses in another frame are refused
+  /// Wire frame in the tool frame of each gripper (the pose the robot reports/commands is the
+  /// tool's): T_world_wire = T_world_tool · offset. Identity by default.
+  geometry::Pose base_wire_in_tool = geometry::Pose::Identity();
+  geometry::Pose second_wire_in_tool = geometry::Pose::Identity();
+  double position_tolerance_m = 0.001;      ///< reached: within this of the target …
+  double orientation_tolerance_rad = 0.01;  ///< … and this, …
+  double settle_time_s = 0.05;              ///< … continuously for this long
+  double command_timeout_s = 5.0;           ///< not reached within this → the command is refused
+  double pose_timeout_s = 0.2;              ///< measured pose older than this → refused (stale)
+  double republish_hz = 20.0;  ///< target resent at this rate (watchdogs of streaming controllers)
+};
 
 struct ArmConfig {
   control::ControllerConfig controller;  ///< gain, limits, averaging, ε, budget, workspace, prediction
@@ -27,7 +53,11 @@ struct ArmConfig {
   /// Feedback = the averaged wrench fused with the measured pose (section `fusion:`,
   /// control/fusion_config_reader.hpp); `enabled: false`: the averaged wrench alone.
   control::FusionConfig fusion;
+  DriverConfig driver;
 };
+
+/// Reads and checks the `driver:` section; throws config::ConfigError naming the key and the file.
+DriverConfig read_driver_config(const config::Config& section);
 
 /// Reads and checks the section; throws config::ConfigError naming the key and the file.
 ArmConfig read_arm_config(const config::Config& section);

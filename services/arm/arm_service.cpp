@@ -61,10 +61,16 @@ std::optional<control::TaskSpec> to_spec(const wire_msgs::msg::TaskRequest& r, s
 }  // namespace
 
 std::string ArmService::describe() const {
+  const bool poses = cfg_.driver.type == "pose_stamped";
+  const std::string arm_in = poses ? cfg_.driver.base_pose_topic + ", " + cfg_.driver.second_pose_topic +
+                                         " (geometry_msgs/PoseStamped)"
+                                   : std::string(dds::topics::kArmState);
+  const std::string arm_out = poses ? cfg_.driver.target_topic + " (geometry_msgs/PoseStamped)"
+                                    : std::string(dds::topics::kGripperCommand);
   return "closed-loop wire control; consumes " + std::string(dds::topics::kTaskRequest) + ", " +
-         std::string(dds::topics::kWireState) + ", " + std::string(dds::topics::kArmState) + ", " +
-         std::string(dds::topics::kParams) + ", " + std::string(dds::topics::kEvents) + "; produces " +
-         std::string(dds::topics::kGripperCommand) + ", " + std::string(dds::topics::kTaskStatus);
+         std::string(dds::topics::kWireState) + ", " + arm_in + ", " + std::string(dds::topics::kParams) +
+         ", " + std::string(dds::topics::kEvents) + "; produces " + arm_out + ", " +
+         std::string(dds::topics::kTaskStatus);
 }
 
 void ArmService::start(service::Context& ctx) {
@@ -77,8 +83,12 @@ void ArmService::start(service::Context& ctx) {
   auto p = ctx.participant;
   status_pub_ = std::make_unique<dds::Publisher<wire_msgs::msg::TaskStatusPubSubType>>(
       p, dds::topics::kTaskStatus, dds::Role::kReliable);
-  driver_ = std::make_unique<DdsArmDriver>(p, cfg_.linear_speed, cfg_.angular_speed,
-                                           [this](const wire_msgs::msg::ArmState& m) { on_arm_state(m); });
+  auto on_state = [this](const control::DriverState& s) { on_arm_state(s); };
+  if (cfg_.driver.type == "pose_stamped") {
+    driver_ = std::make_unique<PoseStampedArmDriver>(p, cfg_.driver, on_state);
+  } else {
+    driver_ = std::make_unique<DdsArmDriver>(p, cfg_.linear_speed, cfg_.angular_speed, on_state);
+  }
   wire_sub_ = std::make_unique<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>>(
       p, dds::topics::kWireState, dds::Role::kSensorStream,
       [this](const wire_msgs::msg::WireState& m, const dds::SampleMeta&) { on_wire_state(m); });
@@ -150,18 +160,18 @@ void ArmService::on_wire_state(const wire_msgs::msg::WireState& m) {
   cv_.notify_all();
 }
 
-void ArmService::on_arm_state(const wire_msgs::msg::ArmState& m) {
+void ArmService::on_arm_state(const control::DriverState& m) {
   {
     std::lock_guard lock(mutex_);
     const std::int64_t now = steady_ns();
     last_arm_ns_ = now;
-    gate_.arm_state(m.moving(), m.last_command_id(), now);
+    gate_.arm_state(m.moving, m.last_command_id, now);
     // A refused command (out of reach, outside the arm's workspace) ends the task: the controller
     // must not go on integrating commands that the arm does not execute.
-    if (task_active_ && !event_ && last_sent_id_ && m.last_command_id() == *last_sent_id_ &&
-        *last_sent_id_ >= task_first_command_id_ && m.status().rfind("refused", 0) == 0) {
+    if (task_active_ && !event_ && last_sent_id_ && m.last_command_id == *last_sent_id_ &&
+        *last_sent_id_ >= task_first_command_id_ && m.status.rfind("refused", 0) == 0) {
       event_ = Verdict{StopReason::kDriver,
-                       "the arm " + m.status() + " (command " + std::to_string(m.last_command_id()) + ")"};
+                       "the arm " + m.status + " (command " + std::to_string(m.last_command_id) + ")"};
     }
   }
   cv_.notify_all();
@@ -250,8 +260,8 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
       return Verdict{StopReason::kStale, buf};
     }
     if (!last_arm_ns_ && now - t0 > start_ns) {
-      return Verdict{StopReason::kDriver,
-                     "no ArmState received within " + std::to_string(cfg_.start_timeout_s) + " s"};
+      return Verdict{StopReason::kDriver, "no arm state (ArmState or measured poses) received within " +
+                                              std::to_string(cfg_.start_timeout_s) + " s"};
     }
     if (!gate_.settled() && now - t0 > settle_ns) {
       return Verdict{StopReason::kDriver, "the arm did not settle on the command within " +

@@ -24,6 +24,7 @@
 #include "ftwire/control/feedback_gate.hpp"
 #include "ftwire/control/fused_feedback.hpp"
 #include "ftwire/service/service.hpp"
+#include "pose_stamped_driver.hpp"
 
 namespace ftwire::arm {
 
@@ -48,7 +49,7 @@ class ArmService : public service::Service {
 
   void on_request(const Request& r);
   void on_wire_state(const wire_msgs::msg::WireState& m);
-  void on_arm_state(const wire_msgs::msg::ArmState& m);
+  void on_arm_state(const control::DriverState& m);
   void on_params(const wire_msgs::msg::WireParams& m);
   void on_event(const wire_msgs::msg::Event& m);
 
@@ -89,7 +90,7 @@ class ArmService : public service::Service {
   std::optional<std::uint64_t> last_sent_id_;  ///< worker only
 
   std::unique_ptr<dds::Publisher<wire_msgs::msg::TaskStatusPubSubType>> status_pub_;
-  std::unique_ptr<DdsArmDriver> driver_;
+  std::unique_ptr<control::Driver> driver_;  ///< DdsArmDriver or PoseStampedArmDriver (cfg_.driver.type)
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireStatePubSubType>> wire_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::WireParamsPubSubType>> params_sub_;
   std::unique_ptr<dds::Subscriber<wire_msgs::msg::EventPubSubType>> event_sub_;

@@ -30,7 +30,7 @@ DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant,
                   std::lock_guard lock(mutex_);
                   state_ = s;
                 }
-                if (on_state_) on_state_(m);
+                if (on_state_) on_state_(s);
               }) {}
 
 bool DdsArmDriver::send(const control::Pose& target, std::uint64_t command_id) {

@@ -17,14 +17,14 @@ class DdsArmDriver : public control::Driver {
  public:
   /// `on_state` is called on the middleware thread for every ArmState.
   DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
-               double angular_speed, std::function<void(const wire_msgs::msg::ArmState&)> on_state);
+               double angular_speed, std::function<void(const control::DriverState&)> on_state);
   bool send(const control::Pose& target, std::uint64_t command_id) override;
   [[nodiscard]] std::optional<control::DriverState> state() const override;
 
  private:
   double linear_speed_;
   double angular_speed_;
-  std::function<void(const wire_msgs::msg::ArmState&)> on_state_;
+  std::function<void(const control::DriverState&)> on_state_;
   mutable std::mutex mutex_;
   std::optional<control::DriverState> state_;
   dds::Publisher<wire_msgs::msg::GripperCommandPubSubType> commands_;

@@ -22,7 +22,9 @@ namespace C = wire_msgs::msg::WireState_Constants;
 
 static_assert(wf::kNan == C::FLAG_NAN && wf::kSaturated == C::FLAG_SATURATED && wf::kSpike == C::FLAG_SPIKE &&
                   wf::kStale == C::FLAG_STALE && wf::kUncalibrated == C::FLAG_UNCALIBRATED &&
-                  wf::kLost == C::FLAG_LOST,
+                  wf::kLost == C::FLAG_LOST && wf::kDeviceStatus == C::FLAG_DEVICE_STATUS &&
+                  wf::kNoOrientation == C::FLAG_NO_ORIENTATION && wf::kMalformed == C::FLAG_MALFORMED &&
+                  wf::kTaring == C::FLAG_TARING && wf::kInvalidMask == C::INVALID_MASK,
               "wire_state_flags.hpp must mirror WireState_Constants");
 
 std::uint32_t to_wire_flags(std::uint32_t s, bool calibrated) {

@@ -8,3 +8,4 @@ ftwire_add_gtest(control_pairs_test SOURCES pairs_test.cpp DEPS ftwire::control 
 ftwire_add_gtest(control_forward_model_test SOURCES forward_model_test.cpp DEPS ftwire::control ftwire::sim LABELS unit TIMEOUT 120)
 ftwire_add_gtest(control_motion_jacobian_test SOURCES motion_jacobian_test.cpp DEPS ftwire::control ftwire::sim LABELS unit TIMEOUT 120)
 ftwire_add_gtest(control_noise_test SOURCES noise_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 120)
+ftwire_add_gtest(control_pose_command_monitor_test SOURCES pose_command_monitor_test.cpp DEPS ftwire::control LABELS unit TIMEOUT 30)

@@ -9,3 +9,6 @@ if(TARGET ftwire_sensing_rod)
   ftwire_add_gtest(test_shape_evaluation SOURCES test_shape_evaluation.cpp test_marker_pipeline.cpp
     DEPS ftwire::estimation ftwire::sensing_rod LABELS unit TIMEOUT 60)
 endif()
+# WireState.flags: the IDL's comments, INVALID_MASK, the code's mask and the README agree.
+ftwire_add_gtest(test_wire_flags_doc SOURCES test_wire_flags_doc.cpp
+  DEPS ftwire::estimation ftwire::msgs LABELS unit TIMEOUT 30)

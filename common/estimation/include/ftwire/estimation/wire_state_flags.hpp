@@ -1,23 +1,25 @@
 #pragma once
 /// @file Encoding of WireState.flags, shared by its producer (`ftwire-sensing`) and its
-/// consumers (`ftwire-shape`, controllers), so that both sides agree on what "valid" means.
+/// consumers (`ftwire-shape`, `ftwire-identify`, `ftwire-arm`), so that both sides agree on what
+/// "valid" means.
 ///
-/// Bits 0–5 are the IDL constants (wire_msgs::msg::WireState_Constants, checked by a
-/// static_assert in the sensing service). The sensing library (ftwire::sensing flags.hpp) has
-/// more detail than the IDL; the flags without an IDL constant are carried in bits 16–19:
+/// The source of record is idl/wire_msgs/msg/WireState.idl: every bit is a FLAG_ constant there,
+/// documented as "invalid" (drop the sample) or "advisory" (the wrench is right), and
+/// INVALID_MASK is the OR of the invalid ones. These constants mirror it (static_assert in the
+/// sensing service; test_wire_flags_doc parses the IDL's comments and the README's flag table):
 ///
-/// | bit | name | from sensing flag | invalid? |
+/// | bit | name | from sensing flag | kind |
 /// |---|---|---|---|
-/// | 1 | kNan | nonfinite | yes |
-/// | 2 | kSaturated | saturated | yes |
-/// | 4 | kSpike | spike | yes |
-/// | 8 | kStale | stale (heartbeat while the sensor is silent) | yes |
-/// | 16 | kUncalibrated | no calibration configured/loaded | no |
-/// | 32 | kLost | gap: samples were lost just before this one | no |
-/// | 1<<16 | kDeviceStatus | device_status (Net F/T status word) | yes |
-/// | 1<<17 | kNoOrientation | no_orientation (gripper weight NOT removed yet) | yes |
-/// | 1<<18 | kMalformed | malformed message/datagram since the previous sample | no |
-/// | 1<<19 | kTaring | a tare is being collected (previous bias applied) | no |
+/// | 1 | kNan | nonfinite | invalid |
+/// | 2 | kSaturated | saturated | invalid |
+/// | 4 | kSpike | spike | invalid |
+/// | 8 | kStale | stale (heartbeat while the sensor is silent) | invalid |
+/// | 16 | kUncalibrated | no calibration configured/loaded | advisory |
+/// | 32 | kLost | gap: samples were lost just before this one | advisory |
+/// | 1<<16 | kDeviceStatus | device_status (Net F/T status word) | invalid |
+/// | 1<<17 | kNoOrientation | no_orientation (gripper weight NOT removed yet) | invalid |
+/// | 1<<18 | kMalformed | malformed message/datagram since the previous sample | advisory |
+/// | 1<<19 | kTaring | a tare is being collected (previous bias applied) | advisory |
 #include <cstdint>
 #include <string>
 
@@ -34,7 +36,7 @@ inline constexpr std::uint32_t kNoOrientation = 1u << 17;
 inline constexpr std::uint32_t kMalformed = 1u << 18;
 inline constexpr std::uint32_t kTaring = 1u << 19;
 
-/// Flags that make a wire state unfit for estimation.
+/// Flags that make a wire state unfit for estimation and control (WireState_Constants::INVALID_MASK).
 inline constexpr std::uint32_t kInvalidMask =
     kNan | kSaturated | kSpike | kStale | kDeviceStatus | kNoOrientation;
 

@@ -3,26 +3,30 @@
 /// ctest runs never talk to each other. Services and the demo default to other ids (0, 42).
 namespace ftwire::test::domain {
 
-inline constexpr int kDdsUnit = 101;             ///< tests/unit/dds (in-process)
-inline constexpr int kDdsUnitLatched = 102;      ///< tests/unit/dds latched/command QoS
-inline constexpr int kDdsUnitRequest = 103;      ///< tests/unit/dds request/reply
-inline constexpr int kDdsUnitResend = 104;       ///< tests/unit/dds resent requests and RequestLog
-inline constexpr int kRoundTrip = 110;           ///< tests/integration/dds every-message round trip
-inline constexpr int kServiceBase = 111;         ///< tests/integration/dds service base process
-inline constexpr int kDdsProfiles = 112;         ///< tests/integration/dds_profiles (XML profiles)
-inline constexpr int kSim = 120;                 ///< tests/integration/sim
-inline constexpr int kSensing = 121;             ///< tests/integration/sensing
-inline constexpr int kShape = 122;               ///< tests/integration/shape
-inline constexpr int kIdentify = 123;            ///< tests/integration/identify
-inline constexpr int kArm = 124;                 ///< tests/integration/arm
-inline constexpr int kPlan = 125;                ///< tests/integration/plan
-inline constexpr int kIdentifyChain = 126;       ///< tests/integration/identify sim → sensing → identify
-inline constexpr int kE2e = 130;                 ///< tests/e2e demo
-inline constexpr int kE2eControl = 131;          ///< tests/e2e experiment control
-inline constexpr int kE2ePlan = 132;             ///< tests/e2e experiment plan (narrow passage)
-inline constexpr int kE2eCalibrate = 133;        ///< tests/e2e calibrate
-inline constexpr int kE2eCompose = 134;          ///< tests/e2e compose (docker-compose deployment)
-inline constexpr int kE2eSoftWire = 135;         ///< tests/e2e soft-wire demo (2 mm wire)
+inline constexpr int kDdsUnit = 101;         ///< tests/unit/dds (in-process)
+inline constexpr int kDdsUnitLatched = 102;  ///< tests/unit/dds latched/command QoS
+inline constexpr int kDdsUnitRequest = 103;  ///< tests/unit/dds request/reply
+inline constexpr int kDdsUnitResend = 104;   ///< tests/unit/dds resent requests and RequestLog
+inline constexpr int kRoundTrip = 110;       ///< tests/integration/dds every-message round trip
+inline constexpr int kServiceBase = 111;     ///< tests/integration/dds service base process
+inline constexpr int kDdsProfiles = 112;     ///< tests/integration/dds_profiles (XML profiles)
+inline constexpr int kSim = 120;             ///< tests/integration/sim
+inline constexpr int kSensing = 121;         ///< tests/integration/sensing
+inline constexpr int kShape = 122;           ///< tests/integration/shape
+inline constexpr int kIdentify = 123;        ///< tests/integration/identify
+inline constexpr int kArm = 124;             ///< tests/integration/arm
+inline constexpr int kPlan = 125;            ///< tests/integration/plan
+inline constexpr int kIdentifyChain = 126;   ///< tests/integration/identify sim → sensing → identify
+inline constexpr int kE2e = 130;             ///< tests/e2e demo
+inline constexpr int kE2eControl = 131;      ///< tests/e2e experiment control
+inline constexpr int kE2ePlan = 132;         ///< tests/e2e experiment plan (narrow passage)
+inline constexpr int kE2eCalibrate = 133;    ///< tests/e2e calibrate
+inline constexpr int kE2eCompose = 134;      ///< tests/e2e compose (docker-compose deployment)
+inline constexpr int kE2eSoftWire = 135;     ///< tests/e2e soft-wire demo (2 mm wire)
+inline constexpr int kRos2Interop = 160;     ///< tests/integration/ros2_interop Cyclone peer, loopback only
+inline constexpr int kRos2InteropDefault =
+    161;                              ///< tests/integration/ros2_interop Cyclone peer, default transports
+inline constexpr int kPoseArm = 162;  ///< tests/integration/ros2_interop PoseStamped arm driver + Cyclone arm
 inline constexpr int kLatencyBench = 140;        ///< tests/bench/latency (sensing → shape chain)
 inline constexpr int kShapeAccuracyBench = 141;  ///< tests/bench/sensing shape accuracy / collision study
 
