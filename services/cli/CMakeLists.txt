@@ -35,7 +35,7 @@ set(system_sources "")
 if(TARGET ftwire_sim)
   file(GLOB system_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/system/*.cpp)
 endif()
-ftwire_add_executable(ftwire SOURCES main.cpp ${commands} demo/report.cpp ${system_sources}
+ftwire_add_executable(ftwire SOURCES main.cpp ${commands} demo/report.cpp demo/svg_plot.cpp ${system_sources}
   DEPS ${FTWIRE_CLI_LIBS} CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(ftwire PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 install(TARGETS ftwire RUNTIME DESTINATION bin)

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "demo/svg_plot.hpp"
+
 namespace ftwire::cli::demo {
 namespace {
 
@@ -14,88 +16,7 @@ nlohmann::json points_json(const std::vector<Point3>& ps) {
   return j;
 }
 
-/// A minimal SVG line plot: several series over a shared x axis, auto-scaled.
-class Plot {
- public:
-  Plot(std::string title, std::string xlabel, std::string ylabel)
-      : title_(std::move(title)), xl_(std::move(xlabel)), yl_(std::move(ylabel)) {}
-  void add(std::string name, std::string colour, std::vector<std::pair<double, double>> xy,
-           bool dashed = false) {
-    series_.push_back({std::move(name), std::move(colour), std::move(xy), dashed});
-  }
-  void equal_axes() { equal_ = true; }
-  std::string svg() const {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (const auto& s : series_)
-      for (const auto& [x, y] : s.xy) {
-        if (!std::isfinite(x) || !std::isfinite(y)) continue;
-        x0 = std::min(x0, x);
-        x1 = std::max(x1, x);
-        y0 = std::min(y0, y);
-        y1 = std::max(y1, y);
-      }
-    if (x0 > x1) {
-      x0 = 0;
-      x1 = 1;
-      y0 = 0;
-      y1 = 1;
-    }
-    if (x1 - x0 < 1e-12) x1 = x0 + 1;
-    if (y1 - y0 < 1e-12) y1 = y0 + 1;
-    const double W = 560, H = 300, ml = 60, mr = 140, mt = 30, mb = 40;
-    const double pw = W - ml - mr, ph = H - mt - mb;
-    double sx = pw / (x1 - x0), sy = ph / (y1 - y0);
-    if (equal_) {
-      sx = sy = std::min(sx, sy);
-    }
-    std::ostringstream o;
-    o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << W << "' height='" << H
-      << "' font-family='sans-serif' font-size='11'>";
-    o << "<rect x='" << ml << "' y='" << mt << "' width='" << pw << "' height='" << ph
-      << "' fill='#fafafa' stroke='#999'/>";
-    o << "<text x='" << ml << "' y='18' font-size='13' font-weight='bold'>" << title_ << "</text>";
-    o << "<text x='" << ml + pw / 2 << "' y='" << H - 8 << "' text-anchor='middle'>" << xl_ << "</text>";
-    o << "<text x='14' y='" << mt + ph / 2 << "' transform='rotate(-90 14 " << mt + ph / 2
-      << ")' text-anchor='middle'>" << yl_ << "</text>";
-    char buf[64];
-    for (int i = 0; i <= 4; ++i) {
-      const double xv = x0 + (x1 - x0) * i / 4, yv = y0 + (y1 - y0) * i / 4;
-      std::snprintf(buf, sizeof buf, "%.3g", xv);
-      o << "<text x='" << ml + (xv - x0) * sx << "' y='" << mt + ph + 14 << "' text-anchor='middle'>" << buf
-        << "</text>";
-      std::snprintf(buf, sizeof buf, "%.3g", yv);
-      o << "<text x='" << ml - 4 << "' y='" << mt + ph - (yv - y0) * sy + 4 << "' text-anchor='end'>" << buf
-        << "</text>";
-    }
-    int k = 0;
-    for (const auto& s : series_) {
-      o << "<polyline fill='none' stroke='" << s.colour << "' stroke-width='1.5'"
-        << (s.dashed ? " stroke-dasharray='5,3'" : "") << " points='";
-      for (const auto& [x, y] : s.xy) {
-        if (!std::isfinite(x) || !std::isfinite(y)) continue;
-        o << ml + (x - x0) * sx << ',' << mt + ph - (y - y0) * sy << ' ';
-      }
-      o << "'/>";
-      o << "<line x1='" << W - mr + 8 << "' y1='" << mt + 8 + 14 * k << "' x2='" << W - mr + 28 << "' y2='"
-        << mt + 8 + 14 * k << "' stroke='" << s.colour << "' stroke-width='2'"
-        << (s.dashed ? " stroke-dasharray='5,3'" : "") << "/>";
-      o << "<text x='" << W - mr + 32 << "' y='" << mt + 12 + 14 * k << "'>" << s.name << "</text>";
-      ++k;
-    }
-    o << "</svg>";
-    return o.str();
-  }
-
- private:
-  struct Series {
-    std::string name, colour;
-    std::vector<std::pair<double, double>> xy;
-    bool dashed;
-  };
-  std::string title_, xl_, yl_;
-  std::vector<Series> series_;
-  bool equal_ = false;
-};
+using Plot = SvgPlot;
 
 const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 
