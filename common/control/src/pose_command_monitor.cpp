@@ -58,7 +58,7 @@ std::optional<DriverState> PoseCommandMonitor::state(std::int64_t now_ns) {
   s.last_command_id = id_;
   s.moving = phase_ == Phase::kMoving;
   s.status = phase_ == Phase::kRefused ? refusal_ : "ok";
-  if (phase_ != Phase::kMoving && age > rules_.pose_timeout_s) {
+  if ((phase_ == Phase::kIdle || phase_ == Phase::kReached) && age > rules_.pose_timeout_s) {
     std::snprintf(buf, sizeof buf, "stale: no measured pose for %.2f s", age);
     s.status = buf;  // idle: reported, nothing to refuse
   }

@@ -10,6 +10,8 @@ if(NOT CycloneDDS_FOUND OR NOT FTWIRE_IDLC OR NOT TARGET ftwire-arm OR NOT TARGE
   return()
 endif()
 
+enable_language(C)  # idlc generates C
+
 # 1. idl/<pkg>/msg/X.idl → rosidl naming → Cyclone C types (build/…/cyclone_gen/<pkg>/msg/X.{c,h}).
 file(GLOB_RECURSE _idls RELATIVE ${CMAKE_SOURCE_DIR}/idl CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/idl/*.idl)
 list(SORT _idls)

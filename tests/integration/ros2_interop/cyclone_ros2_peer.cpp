@@ -55,7 +55,7 @@ using Marker = visualization_msgs_msg_dds__Marker_;
 struct Checks {
   int passed = 0;
   int failed = 0;
-  bool expect(bool ok, const char* name, const char* fmt, ...) __attribute__((format(printf, 4, 5))) {
+  [[gnu::format(printf, 4, 5)]] bool expect(bool ok, const char* name, const char* fmt, ...) {
     char buf[512];
     va_list ap;
     va_start(ap, fmt);

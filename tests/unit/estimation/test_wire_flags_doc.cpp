@@ -84,7 +84,9 @@ TEST(WireFlagsDoc, IdlCommentsMaskAndCodeAgree) {
   // No bit outside the documented ones is known to the code.
   for (int b = 0; b < 32; ++b) {
     const std::uint32_t bit = 1u << b;
-    if ((all & bit) == 0) EXPECT_EQ(wire_flags::to_string(bit), "bit" + std::to_string(b));
+    if ((all & bit) == 0) {
+      EXPECT_EQ(wire_flags::to_string(bit), "bit" + std::to_string(b));
+    }
   }
   // FLAG_UNCALIBRATED alone (every sample of a sensor without a calibration file) is valid.
   EXPECT_TRUE(wire_flags::is_valid(wire_msgs::msg::WireState_Constants::FLAG_UNCALIBRATED));

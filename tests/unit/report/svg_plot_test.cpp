@@ -39,7 +39,9 @@ SvgPlot flat_wire() {
 }
 
 TEST(SvgPlot, NiceTicks) {
-  EXPECT_EQ(SvgPlot::ticks(0.0, 1.0, 5), (std::vector<double>{0, 0.2, 0.4, 0.6, 0.8, 1.0}));
+  const auto u = SvgPlot::ticks(0.0, 1.0, 5);
+  ASSERT_EQ(u.size(), 6u);
+  for (std::size_t i = 0; i < u.size(); ++i) EXPECT_NEAR(u[i], 0.2 * static_cast<double>(i), 1e-12);
   const auto t = SvgPlot::ticks(-0.013, 0.031, 5);
   ASSERT_GE(t.size(), 3u);
   for (std::size_t i = 1; i < t.size(); ++i) EXPECT_NEAR(t[i] - t[i - 1], 0.01, 1e-12);
