@@ -9,8 +9,7 @@
 namespace ftwire::arm {
 
 DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
-                           double angular_speed,
-                           std::function<void(const wire_msgs::msg::ArmState&)> on_state)
+                           double angular_speed, std::function<void(const control::DriverState&)> on_state)
     : linear_speed_(linear_speed),
       angular_speed_(angular_speed),
       on_state_(std::move(on_state)),
