@@ -18,7 +18,7 @@ geometry::Pose read_offset(const config::Config& s, const std::string& key) {
 }
 
 std::string read_topic(const config::Config& s, const std::string& key, const std::string& fallback) {
-  const auto t = s.get<std::string>(key, fallback);
+  auto t = s.get<std::string>(key, fallback);
   if (t.empty() || t.find_first_of(" \t") != std::string::npos)
     throw s.error(key, "must be a DDS topic name without spaces, e.g. rt/arm/pose (got '" + t + "')");
   return t;
