@@ -10,7 +10,7 @@ namespace ftwire::arm {
 
 DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
                            double angular_speed, double refresh_timeout,
-                           std::function<void(const wire_msgs::msg::ArmState&)> on_state)
+                           std::function<void(const control::DriverState&)> on_state)
     : linear_speed_(linear_speed),
       angular_speed_(angular_speed),
       refresh_timeout_(refresh_timeout),
@@ -31,7 +31,7 @@ DdsArmDriver::DdsArmDriver(const std::shared_ptr<dds::Participant>& participant,
                   std::lock_guard lock(mutex_);
                   state_ = s;
                 }
-                if (on_state_) on_state_(m);
+                if (on_state_) on_state_(s);
               }) {}
 
 bool DdsArmDriver::send(const control::Pose& target, std::uint64_t command_id) {

@@ -21,14 +21,14 @@ class DdsArmDriver : public control::Driver {
   /// within that time (0 = no watchdog).
   DdsArmDriver(const std::shared_ptr<dds::Participant>& participant, double linear_speed,
                double angular_speed, double refresh_timeout,
-               std::function<void(const wire_msgs::msg::ArmState&)> on_state);
+               std::function<void(const control::DriverState&)> on_state);
   bool send(const control::Pose& target, std::uint64_t command_id) override;
   /// A hold command: the arm stops where it is now (`current`: its last reported pose, sent
   /// for the record; the arm ignores it).
-  bool hold(const control::Pose& current, std::uint64_t command_id);
+  bool hold(const control::Pose& current, std::uint64_t command_id) override;
   /// Re-sends the last motion command unchanged (same id): the arm's watchdog sees the
   /// controller alive. Nothing after a hold or before the first command.
-  bool refresh();
+  bool refresh() override;
   [[nodiscard]] std::optional<control::DriverState> state() const override;
 
  private:
@@ -36,7 +36,7 @@ class DdsArmDriver : public control::Driver {
   double angular_speed_;
   double refresh_timeout_;
   std::optional<wire_msgs::msg::GripperCommand> last_motion_;  ///< the command refresh() re-sends
-  std::function<void(const wire_msgs::msg::ArmState&)> on_state_;
+  std::function<void(const control::DriverState&)> on_state_;
   mutable std::mutex mutex_;
   std::optional<control::DriverState> state_;
   dds::Publisher<wire_msgs::msg::GripperCommandPubSubType> commands_;

@@ -14,3 +14,6 @@ if(TARGET ftwire_sim_recording)
   ftwire_add_gtest(test_shape_uncertainty SOURCES test_shape_uncertainty.cpp
     DEPS ftwire::estimation ftwire::sim_recording LABELS unit TIMEOUT 60)
 endif()
+# WireState.flags: the IDL's comments, INVALID_MASK, the code's mask and the README agree.
+ftwire_add_gtest(test_wire_flags_doc SOURCES test_wire_flags_doc.cpp
+  DEPS ftwire::estimation ftwire::msgs LABELS unit TIMEOUT 30)

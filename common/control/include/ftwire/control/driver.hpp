@@ -27,6 +27,12 @@ class Driver {
   virtual bool send(const Pose& target, std::uint64_t command_id) = 0;
   /// The latest arm state, or nothing before the first report.
   [[nodiscard]] virtual std::optional<DriverState> state() const = 0;
+  /// Stops the arm where it is under `command_id` (`current`: its last reported pose b, base wire
+  /// frame). Default: a motion command to `current`, for arms without a stop command.
+  virtual bool hold(const Pose& current, std::uint64_t command_id) { return send(current, command_id); }
+  /// Re-sends the executing command so that an arm-side watchdog sees the controller alive.
+  /// Default: nothing to refresh (true).
+  virtual bool refresh() { return true; }
 };
 
 /// Driver over an in-process Plant: send() executes at once (moving is never true).
