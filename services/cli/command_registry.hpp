@@ -30,5 +30,6 @@ struct CommandRegistrar {
 #define FTWIRE_CONCAT_INNER(a, b) a##b
 #define FTWIRE_CONCAT(a, b) FTWIRE_CONCAT_INNER(a, b)
 /// FTWIRE_COMMAND("name", [](CLI::App& app) -> std::function<int()> { ... });
-#define FTWIRE_COMMAND(name, setup) \
-  static const ::ftwire::cli::CommandRegistrar FTWIRE_CONCAT(ftwire_command_, __LINE__)(name, setup)
+/// (variadic so that commas inside the setup lambda, e.g. in a capture list, need no parentheses)
+#define FTWIRE_COMMAND(name, ...) \
+  static const ::ftwire::cli::CommandRegistrar FTWIRE_CONCAT(ftwire_command_, __LINE__)(name, __VA_ARGS__)

@@ -240,7 +240,9 @@ TEST_F(EstimateE2e, BadInputIsOneLineAndExitTwo) {
   }
   const CliRun learned =
       run_cli(with({"estimate", "--from", kData, "--backend", "learned", "--model", kData}, kWire));
-  EXPECT_NE(learned.err.find("not built yet"), std::string::npos) << learned.err;
+  // A CSV given as the model file (and a wire the model would carry itself): refused in one line.
+  EXPECT_EQ(learned.rc, 2) << learned.err;
+  EXPECT_TRUE(one_line(learned.err)) << learned.err;
 
   // A NaN wrench: that sample fails, is named, the others are estimated.
   const CliRun n = run_cli(with({"estimate", "--from", nan_csv, "--backend", "analytic"}, kWire));

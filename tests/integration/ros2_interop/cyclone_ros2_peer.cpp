@@ -314,8 +314,10 @@ int main(int argc, char** argv) {
                                    arrived("rt/wire/gripper_command", t);
                                    if (!unit(from_msg(m.target).q))
                                      bad.add("rt/wire/gripper_command", "non-unit q");
-                                   if (!commands.empty() && m.request_id <= commands.back())
-                                     bad.add("rt/wire/gripper_command", "request_id not increasing");
+                                   // Non-decreasing: ftwire-arm re-sends the executing command
+                                   // (same id) for the simulator's watchdog (command_refresh).
+                                   if (!commands.empty() && m.request_id < commands.back())
+                                     bad.add("rt/wire/gripper_command", "request_id decreasing");
                                    commands.push_back(m.request_id);
                                  });
   Reader<TaskStatus> status(pp, &wire_msgs_msg_dds__TaskStatus__desc, "rt/wire/task/status", Role::kReliable,

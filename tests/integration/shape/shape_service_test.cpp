@@ -32,6 +32,9 @@
 
 namespace ftwire::test {
 namespace {
+/// The service against the same model called here, m: agreement to round-off (the service also
+/// integrates the variational equations for the per-point uncertainty, which moves the last bits).
+constexpr double kSameModel = 1e-9;
 using namespace std::chrono_literals;
 using geometry::Vec3;
 using geometry::Vec6;
@@ -187,7 +190,7 @@ TEST_F(ShapeService, LateJoinerUsesLatchedParamsAndMatchesForwardModel) {
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     max_err = std::max(max_err, (dds::from_point(s->points()[i]) - r.points[i]).norm());
   }
-  EXPECT_LT(max_err, 1e-12);
+  EXPECT_LT(max_err, kSameModel);
   EXPECT_NEAR(polyline_length(*s), 0.63, 1e-3)
       << "shape length must be the latched params' L, not nominal 0.82";
   EXPECT_LT((dds::from_msg(s->predicted_b()).matrix() - r.tip.matrix()).norm(), 1e-9);
@@ -210,7 +213,7 @@ TEST_F(ShapeService, LateJoinerUsesLatchedParamsAndMatchesForwardModel) {
   EXPECT_EQ(mk->type(), visualization_msgs::msg::Marker_Constants::LINE_STRIP);
   EXPECT_EQ(mk->header().frame_id(), "base_wire");
   ASSERT_EQ(mk->points().size(), 100u);
-  EXPECT_LT((dds::from_point(mk->points()[99]) - r.points[99]).norm(), 1e-12);
+  EXPECT_LT((dds::from_point(mk->points()[99]) - r.points[99]).norm(), kSameModel);
 
   // New params at run time are used from then on.
   rod::WireParams q = p;
@@ -442,7 +445,7 @@ TEST_F(ShapeService, LoadedBackendFollowsTheBaseOrientation) {
   ASSERT_TRUE(s.has_value()) << service_->stderr_text();
   EXPECT_EQ(s->model(), "kirchhoff-loaded");
   ASSERT_EQ(s->points().size(), e_cfg.points.size());
-  EXPECT_LT(max_err(*s, e_cfg), 1e-12);
+  EXPECT_LT(max_err(*s, e_cfg), kSameModel);
 
   // The base turns (world identity: gravity −z in the base frame): the shape follows.
   wire_msgs::msg::ArmState arm;
@@ -456,7 +459,7 @@ TEST_F(ShapeService, LoadedBackendFollowsTheBaseOrientation) {
         arm.header().stamp(dds::to_msg_time(dds::now_ns()));
         arm_->publish(arm);
         const auto t = roundtrip(kA, 200ms);
-        return t && max_err(*t, e_id) < 1e-12;
+        return t && max_err(*t, e_id) < kSameModel;
       },
       10s))
       << service_->stderr_text();

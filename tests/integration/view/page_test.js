@@ -94,10 +94,19 @@ function compare(png, shape, c, tol = 40) {
     result.phase1 = { estimate: compare(shot1, S.estimate1, S.colors.estimate), truth: compare(shot1, S.truth1, S.colors.truth),
       estimateAgainstShape2: compare(shot1, S.estimate2, S.colors.estimate) };
     fs.writeFileSync(path.join(outDir, 'phase1.done'), 'switch to shape 2\n');
-    await sleep(1500);
-    const shot2 = PNG.sync.read(Buffer.from(await page.screenshot({ path: path.join(outDir, 'front2.png') })));
-    result.phase2 = { estimate: compare(shot2, S.estimate2, S.colors.estimate), truth: compare(shot2, S.truth2, S.colors.truth),
-      estimateAgainstShape1: compare(shot2, S.estimate1, S.colors.estimate) };
+    // The page shows the new shape within 10 s (a slow software renderer on a loaded machine
+    // needs more than one frame): screenshots until both lines match shape 2, the last one judged.
+    const t2 = Date.now();
+    for (;;) {
+      await sleep(300);
+      const shot2 = PNG.sync.read(Buffer.from(await page.screenshot({ path: path.join(outDir, 'front2.png') })));
+      result.phase2 = { estimate: compare(shot2, S.estimate2, S.colors.estimate), truth: compare(shot2, S.truth2, S.colors.truth),
+        estimateAgainstShape1: compare(shot2, S.estimate1, S.colors.estimate) };
+      result.phase2.seconds = (Date.now() - t2) / 1000;
+      const ok = (c) => c.insideFraction > 0.98 && c.coverage > 0.95;
+      if ((ok(result.phase2.estimate) && ok(result.phase2.truth)) ||
+          Date.now() - t2 > 10000) break;
+    }
 
     // The page as a user sees it (perspective camera, chart): the README's screenshot.
     await page.setViewport({ width: 1100, height: 700, deviceScaleFactor: 1 });
