@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "ftwire/test/child_process.hpp"
+#include "ftwire/test/cli_run.hpp"
 
 namespace {
 using namespace std::chrono_literals;
@@ -31,36 +32,11 @@ namespace t = ftwire::test;
 const std::string kData = FTWIRE_DATA_DIR "/nitinol-2mm-820/samples.csv";
 const std::vector<std::string> kWire{"--c", "0.042,0.055,0.055", "--length", "0.82"};
 
-struct CliRun {
-  int rc = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun run_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), t::binary("ftwire"));
-  t::ChildProcess p(args);
-  CliRun r;
-  const auto rc = p.wait(100s);
-  r.rc = rc ? *rc : -1;
-  if (!rc) p.terminate();
-  r.out = p.stdout_text();
-  r.err = p.stderr_text();
-  return r;
-}
-
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
-nlohmann::ordered_json last_json(const std::string& out) {
-  std::istringstream in(out);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return nlohmann::ordered_json::parse(last);
-}
+using t::CliRun;
+using t::last_json;
+using t::one_line;
+using t::run_cli;
+using t::with;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
@@ -86,10 +62,6 @@ std::string head(const std::string& dir, int rows) {
   for (int i = 0; i <= rows && i < static_cast<int>(lines.size()); ++i)
     f << lines[static_cast<std::size_t>(i)] << '\n';
   return path;
-}
-
-bool one_line(const std::string& err) {
-  return !err.empty() && std::count(err.begin(), err.end(), '\n') == 1;
 }
 
 class EstimateE2e : public ::testing::Test {
