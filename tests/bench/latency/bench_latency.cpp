@@ -33,6 +33,7 @@
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/test/domains.hpp"
+#include "ftwire/test/percentile.hpp"
 #include "service_harness.hpp"
 
 namespace {
@@ -55,13 +56,7 @@ struct Hop {
   }
 };
 
-double percentile_ms(std::vector<std::int64_t> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(
-      std::min<double>(static_cast<double>(v.size() - 1), std::ceil(q * static_cast<double>(v.size())) - 1));
-  return static_cast<double>(v[i]) * 1e-6;
-}
+using ftwire::test::percentile_ms;
 
 void report(const char* name, Hop& hop, std::size_t published) {
   std::lock_guard lock(hop.mutex);
