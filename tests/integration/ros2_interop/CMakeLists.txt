@@ -78,6 +78,10 @@ target_compile_options(cyclone_pose_arm PRIVATE ${FTWIRE_WARNINGS})
 set_target_properties(cyclone_pose_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(ros2_interop_programs cyclone_pose_arm)
 _ftwire_interop_domain(_d_pose kPoseArm)
-# Not registered yet: its first run here saw the GOTO succeed with 0 PoseStamped targets at the
-# Cyclone stand-in arm (the pose driver's loop is not closed through it yet). Run by hand:
-#   bash tests/integration/ros2_interop/pose_arm.sh --bin build/release/bin --source-dir . --domain 162 --out /tmp/pose-arm
+# ros2_pose_arm: the GOTO closes its loop through the Cyclone process (targets at ~republish_hz,
+# every GripperCommand from the stand-in), and killing or muting the stand-in mid-task fails the
+# task for the driver ("no measured pose") within pose_timeout + 1 s. About 15 s.
+add_test(NAME ros2_pose_arm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pose_arm.sh --bin ${CMAKE_BINARY_DIR}/bin
+          --source-dir ${CMAKE_SOURCE_DIR} --domain ${_d_pose} --out ${CMAKE_BINARY_DIR}/interop/pose-arm)
+set_tests_properties(ros2_pose_arm PROPERTIES LABELS "integration;interop" TIMEOUT 90 RUN_SERIAL TRUE)

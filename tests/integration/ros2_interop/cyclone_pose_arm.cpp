@@ -10,13 +10,17 @@
 ///          [--max-linear m/s] [--max-angular rad/s] [--rate hz] [--base-wire-in-tool x,y,z,qw,qx,qy,qz]
 ///          [--second-wire-in-tool …] [--mute-after-targets n] [--duration s]
 /// --mute-after-targets n: stop publishing measured poses after the n-th target (a dead robot
-/// driver: ftwire-arm must stop the task). Prints a summary line at the end (SIGTERM/SIGINT or
-/// --duration); exit 0.
+/// driver: ftwire-arm must stop the task); SIGUSR1 does the same from then on. Prints a summary line at the
+/// end (SIGTERM/SIGINT or
+/// --duration; flushed, the test parses it); exit 0. The summary also gives the targets' arrival
+/// rate and largest gap, how far the second gripper moved, and how many GripperCommands came
+/// from another writer than this process's (ftwire-arm on the pose driver must send none).
 #include <geometry_msgs/msg/PoseStamped.h>
 #include <signal.h>
 #include <wire_msgs/msg/ArmState.h>
 #include <wire_msgs/msg/GripperCommand.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <optional>
@@ -31,7 +35,9 @@ using GripperCommand = wire_msgs_msg_dds__GripperCommand_;
 using PoseStamped = geometry_msgs_msg_dds__PoseStamped_;
 
 std::atomic<bool> g_quit{false};
+std::atomic<bool> g_mute{false};
 void on_signal(int /*sig*/) { g_quit = true; }
+void on_mute(int /*sig*/) { g_mute = true; }
 
 Pose offset(const std::string& s) {
   const auto v = numbers(s, 7, "wire-in-tool offset");
@@ -88,6 +94,7 @@ int main(int argc, char** argv) {
   }
   signal(SIGTERM, on_signal);
   signal(SIGINT, on_signal);
+  signal(SIGUSR1, on_mute);
 
   const dds_entity_t pp = check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
                                 "create participant");
@@ -109,11 +116,18 @@ int main(int argc, char** argv) {
   long commands = 0;
   long frame_errors = 0;
   std::uint64_t request_id = 1;
+  double first_target_s = 0;  // arrival times (steady clock, s)
+  double last_target_s = 0;
+  double max_gap_s = 0;
+  std::optional<Pose> start_wire;  // the second wire frame when first measured
+  double moved_m = 0;              // largest distance of the second wire frame from start_wire
 
   auto publish_measured = [&](const ArmState& m) {
     base_wire = from_msg(m.base_world);
     second_wire = from_msg(m.second_world);
-    if (mute_after >= 0 && targets >= mute_after) return;  // a dead robot driver
+    if (!start_wire) start_wire = second_wire;
+    moved_m = std::max(moved_m, distance(start_wire->p, second_wire->p));
+    if (g_mute || (mute_after >= 0 && targets >= mute_after)) return;  // a dead robot driver
     PoseStamped ps{};
     wall_stamp(&ps.header.stamp.sec, &ps.header.stamp.nanosec);
     ps.header.frame_id = const_cast<char*>("world");
@@ -133,8 +147,29 @@ int main(int argc, char** argv) {
                                  return;
                                }
                                target_wire = compose(from_msg(m.pose), second_off);
+                               const double t = now_s();
+                               if (targets == 0) first_target_s = t;
+                               if (targets > 0) max_gap_s = std::max(max_gap_s, t - last_target_s);
+                               last_target_s = t;
                                ++targets;
                              });
+  // Every GripperCommand on the simulator's topic, this process's own included (local delivery):
+  // one from any other writer means something else than this stand-in drove the arm.
+  dds_instance_handle_t own_handle = 0;
+  check(dds_get_instance_handle(command_writer, &own_handle), "writer instance handle");
+  long own_seen = 0;
+  long foreign_commands = 0;
+  Reader<GripperCommand>* commands_reader = nullptr;
+  Reader<GripperCommand> command_echo(pp, &wire_msgs_msg_dds__GripperCommand__desc, "rt/wire/gripper_command",
+                                      Role::kReliable, [&](const GripperCommand& /*c*/, double) {
+                                        const dds_sample_info_t* info = commands_reader->info();
+                                        if (info != nullptr && info->publication_handle == own_handle) {
+                                          ++own_seen;
+                                        } else {
+                                          ++foreign_commands;
+                                        }
+                                      });
+  commands_reader = &command_echo;
 
   const double dt = 1.0 / rate;
   const double t_end = now_s() + duration;
@@ -142,6 +177,7 @@ int main(int argc, char** argv) {
   while (!g_quit && now_s() < t_end) {
     arm.poll();
     target.poll();
+    command_echo.poll();
     if (now_s() >= next) {
       next += dt;
       if (!setpoint && second_wire) setpoint = second_wire;
@@ -171,10 +207,16 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  command_echo.poll();
+  const double span = last_target_s - first_target_s;
   std::printf(
       "cyclone_pose_arm: %ld targets received, %ld GripperCommands sent, %ld pose pairs published, "
-      "%ld targets in a wrong frame\n",
-      targets, commands, poses_published, frame_errors);
+      "%ld targets in a wrong frame; targets over %.2f s at %.1f Hz, largest gap %.3f s; second gripper "
+      "moved %.1f mm; GripperCommands seen: %ld own, %ld foreign\n",
+      targets, commands, poses_published, frame_errors, span,
+      targets > 1 && span > 0 ? (targets - 1) / span : 0.0, max_gap_s, moved_m * 1e3, own_seen,
+      foreign_commands);
+  std::fflush(stdout);
   dds_delete(pp);
   return 0;
 }

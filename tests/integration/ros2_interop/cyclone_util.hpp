@@ -115,7 +115,9 @@ class Reader {
         if (!infos[static_cast<std::size_t>(i)].valid_data) continue;
         ++count_;
         ++total;
+        info_ = &infos[static_cast<std::size_t>(i)];
         on_sample_(*static_cast<const T*>(samples[static_cast<std::size_t>(i)]), t);
+        info_ = nullptr;
       }
       dds_return_loan(reader_, samples.data(), n);
       if (n < kMax) break;
@@ -125,12 +127,15 @@ class Reader {
   [[nodiscard]] long count() const { return count_; }
   [[nodiscard]] const std::string& name() const { return name_; }
   [[nodiscard]] dds_entity_t entity() const { return reader_; }
+  /// The sample info of the sample being handed to `on_sample` (nullptr outside the callback).
+  [[nodiscard]] const dds_sample_info_t* info() const { return info_; }
 
  private:
   std::string name_;
   std::function<void(const T&, double)> on_sample_;
   dds_entity_t reader_ = 0;
   long count_ = 0;
+  const dds_sample_info_t* info_ = nullptr;
 };
 
 // ---------------------------------------------------------------- poses (unit quaternions)

@@ -6,9 +6,13 @@
 # drives ftwire-sim's arm, whose wire and sensor close the loop (ftwire-sensing → rt/wire/ft).
 # The tool frames differ from the wire frames (a 50 mm, 90° offset on the second gripper,
 # 30 mm on the base), configured on both sides.
-#   1. `ftwire goto` reaches a goal wrench: SUCCEEDED, every GripperCommand came from Cyclone.
-#   2. The robot's pose stream dies mid-task (--mute-after-targets): the task ends FAILED with
-#      the driver's "no measured pose" reason, within pose_timeout + a step.
+#   1. `ftwire goto` reaches a goal wrench: SUCCEEDED; the stand-in received PoseStamped targets
+#      at about republish_hz (no gap > 0.25 s), moved the arm, and every GripperCommand the
+#      simulator got came from the stand-in.
+#   2. The stand-in is killed (SIGKILL) mid-task: the task ends FAILED with the driver's
+#      "no measured pose" reason within pose_timeout + 1 s, ftwire-arm stays up.
+#   3. The stand-in's pose stream dies mid-task (SIGUSR1: it still takes targets): same.
+#   4. ftwire-arm, ftwire-sim, ftwire-sensing exit 0 on SIGTERM.
 #
 # usage: pose_arm.sh --bin DIR --source-dir DIR --domain N --out DIR
 set -euo pipefail
@@ -29,6 +33,8 @@ export CYCLONEDDS_URI='<CycloneDDS><Domain id="any"><General><Interfaces><Networ
 
 BASE_OFF="0,0,0.03,1,0,0,0"
 SECOND_OFF="0,0,0.05,0.7071067811865476,0.7071067811865476,0,0"
+POSE_TIMEOUT=0.3
+REPUBLISH_HZ=20
 # The compose deployment's world (deploy/config/ftwire.yaml), ftwire-arm on the pose driver with
 # the true wire as its model (no identification in this test).
 sed -e "/^ftwire-arm:/d" -e "s#/var/lib/ftwire/identify-state.json#$out/identify-state.json#" \
@@ -51,7 +57,8 @@ ftwire-arm:
     position_tolerance: 0.002
     orientation_tolerance: 0.02
     command_timeout: 5
-    pose_timeout: 0.3
+    pose_timeout: ${POSE_TIMEOUT}
+    republish_hz: ${REPUBLISH_HZ}
 YAML
 
 pids=()
@@ -60,58 +67,121 @@ cleanup() {
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
 }
 trap cleanup EXIT
+declare -A svc_pid
 for s in sim sensing arm; do
   timeout -s TERM 170 "$bin/ftwire-$s" --config "$out/ftwire.yaml" --domain "$domain" >"$out/$s.log" 2>&1 &
+  svc_pid[$s]=$!
   pids+=($!)
 done
-robot() {  # the robot's ROS 2 stack (Cyclone); extra options appended
-  timeout -s TERM 170 "$bin/cyclone_pose_arm" --domain "$domain" --target-topic rt/robot/right/target_pose \
+# The robot's ROS 2 stack (Cyclone). `exec`: $! is the stand-in itself (not a subshell or a
+# `timeout` wrapper), so a signal sent to it reaches it; --duration bounds it instead.
+robot() {  # robot LOG [options]: starts the stand-in, sets robot_pid
+  local log="$1"
+  shift
+  (exec "$bin/cyclone_pose_arm" --domain "$domain" --target-topic rt/robot/right/target_pose \
     --base-topic rt/robot/left/pose --second-topic rt/robot/right/pose --max-linear 0.1 --max-angular 0.5 \
-    --base-wire-in-tool "$BASE_OFF" --second-wire-in-tool "$SECOND_OFF" "$@"
+    --base-wire-in-tool "$BASE_OFF" --second-wire-in-tool "$SECOND_OFF" --duration 150 "$@") >"$log" 2>&1 &
+  robot_pid=$!
+  pids+=($robot_pid)
 }
-robot >"$out/robot.log" 2>&1 &
-robot_pid=$!
-pids+=($robot_pid)
+now() { date +%s.%N; }
+elapsed() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", b - a }'; }
+le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a <= b) }'; }
+# Seconds between the arm log's "task … (goal)" and "ended after" lines of the n-th task.
+task_seconds() {
+  awk -v n="$1" '
+    function t(s) { split(substr(s, 2, 12), h, ":"); return h[1] * 3600 + h[2] * 60 + h[3] }
+    / \(goal\): error / { if (++k == n) t0 = t($1) }
+    / ended after / { if (++e == n) { printf "%.2f", t($1) - t0; exit } }' "$out/arm.log"
+}
 
 # From here on every outcome is checked explicitly (no errexit).
 set +e
 fail=0
+total=0
 check() {  # check NAME CONDITION-EXIT-CODE DETAIL
+  total=$((total + 1))
   if [[ "$2" == 0 ]]; then echo "PASS $1: $3"; else echo "FAIL $1: $3"; fail=$((fail + 1)); fi
 }
 
 # 1. A goal wrench near the start (the compose deployment's first goto), reached in closed loop.
+robot "$out/robot.log"
+sleep 1  # discovery between the two vendors
+t0=$(now)
 timeout 120 "$bin/ftwire" goto --wrench=-0.017,-0.279,2.309,-15.396,-0.246,-0.112 --domain "$domain" \
   >"$out/goto1.log" 2>&1
 rc=$?
-tail -n 3 "$out/goto1.log"
-check "goto through the pose driver" $rc "ftwire goto exit $rc ($(tail -n 1 "$out/goto1.log"))"
+goto_s=$(elapsed "$t0" "$(now)")
+tail -n 2 "$out/goto1.log"
+check "goto through the pose driver" $rc "ftwire goto exit $rc in $goto_s s, task $(task_seconds 1) s in ftwire-arm ($(tail -n 1 "$out/goto1.log"))"
 grep -q "pose_stamped driver" "$out/arm.log"; check "ftwire-arm on the pose driver" $? "log names the driver"
 kill -TERM "$robot_pid"; wait "$robot_pid"
-summary="$(tail -n 1 "$out/robot.log")"
-echo "$summary"
-targets=$(sed -n 's/.*: \([0-9]*\) targets received, \([0-9]*\) GripperCommands sent, \([0-9]*\) pose pairs.*, \([0-9]*\) targets in a wrong frame/\1 \2 \3 \4/p' <<<"$summary")
-read -r n_targets n_commands n_poses n_wrong <<<"${targets:-0 0 0 1}"
-[[ "$n_targets" -gt 0 && "$n_commands" -gt 0 && "$n_poses" -gt 0 && "$n_wrong" -eq 0 ]]
-check "robot side (Cyclone)" $? "$n_targets PoseStamped targets in frame world, $n_commands GripperCommands to the simulator, $n_poses measured pose pairs"
-# Nothing else drove the simulator: ftwire-arm publishes no GripperCommand with this driver.
-! grep -q "GripperCommand [0-9]* was not published" "$out/arm.log"
-check "no GripperCommand from ftwire-arm" $? "arm log clean"
-
-# 2. The robot's pose stream dies during a task: FAILED, reason "no measured pose".
-robot --mute-after-targets 3 >"$out/robot-mute.log" 2>&1 &
-robot_pid=$!
-pids+=($robot_pid)
-sleep 1
-timeout 60 "$bin/ftwire" goto --wrench=-0.077,-0.013,2.218,-13.991,0.334,-0.733 --domain "$domain" \
-  >"$out/goto2.log" 2>&1
 rc=$?
-tail -n 2 "$out/goto2.log"
-[[ $rc -ne 0 ]] && grep -q "no measured pose" "$out/goto2.log"
-check "dead pose stream stops the task" $? "ftwire goto exit $rc: $(grep -o 'failed.*' "$out/goto2.log" | tail -n 1)"
+summary="$(grep '^cyclone_pose_arm: ' "$out/robot.log" | tail -n 1)"
+echo "${summary:-robot.log: no summary line}"
+fields=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received, \([0-9]*\) GripperCommands sent, \([0-9]*\) pose pairs published, \([0-9]*\) targets in a wrong frame; targets over \([0-9.]*\) s at \([0-9.]*\) Hz, largest gap \([0-9.]*\) s; second gripper moved \([0-9.]*\) mm; GripperCommands seen: \([0-9]*\) own, \([0-9]*\) foreign$/\1 \2 \3 \4 \5 \6 \7 \8 \9/p' <<<"$summary")
+foreign=$(sed -n 's/.* own, \([0-9]*\) foreign$/\1/p' <<<"$summary")
+[[ $rc -eq 0 && -n "$fields" && -n "$foreign" ]]
+check "stand-in summary" $? "exit $rc on SIGTERM, summary parsed"
+read -r n_targets n_commands n_poses n_wrong span rate gap moved own <<<"${fields:-0 0 0 1 0 0 9 0 0}"
+foreign=${foreign:-1}
+[[ "$n_targets" -gt 10 && "$n_wrong" -eq 0 ]] && le "$(awk -v r="$REPUBLISH_HZ" 'BEGIN { print 0.7 * r }')" "$rate" \
+  && le "$rate" "$(awk -v r="$REPUBLISH_HZ" 'BEGIN { print 3 * r }')" && le "$gap" 0.25
+check "PoseStamped targets at the Cyclone stand-in" $? "$n_targets in frame world over $span s: $rate Hz (republish_hz $REPUBLISH_HZ), largest gap $gap s, $n_wrong in a wrong frame"
+[[ "$n_commands" -gt 0 && "$n_poses" -gt 0 && "$own" -gt 0 && "$foreign" -eq 0 ]] && le 5 "$moved"
+check "loop closed through the Cyclone stand-in" $? "$n_commands GripperCommands to the simulator (seen: $own own, $foreign foreign), second gripper moved $moved mm, $n_poses measured pose pairs out"
 
-for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+# 2. The stand-in dies (SIGKILL) during a task: FAILED with the driver's reason, promptly.
+stop_test() {  # stop_test NAME GOTO-LOG WRENCH SIGNAL: one task, SIGNAL (KILL, USR1) to the stand-in mid-task
+  local name="$1" log="$2" wrench="$3" sig="$4" t_kill t_end rc
+  sleep 1
+  timeout 60 "$bin/ftwire" goto --wrench="$wrench" --domain "$domain" >"$log" 2>&1 &
+  local goto_pid=$!
+  for _ in $(seq 300); do  # mid-task: once ftwire-arm reports its third step
+    grep -qE '^running +step +3 ' "$log" && break
+    kill -0 "$goto_pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  grep -qE '^running +step +3 ' "$log" && kill -0 "$goto_pid" 2>/dev/null
+  check "$name: task running at SIG$sig" $? "$(grep -cE '^running' "$log") RUNNING reports"
+  t_kill=$(now)
+  kill -"$sig" "$robot_pid"
+  [[ "$sig" == KILL ]] && wait "$robot_pid" 2>/dev/null
+  wait "$goto_pid"
+  rc=$?
+  t_end=$(now)
+  tail -n 2 "$log"
+  local why
+  why=$(grep -o 'failed: .*' "$log" | tail -n 1)
+  [[ $rc -ne 0 ]] && grep -q "failed: driver: the arm refused: no measured pose" "$log"
+  check "$name: task FAILED for the driver" $? "ftwire goto exit $rc: ${why:-no failure reported}"
+  local lat
+  lat=$(elapsed "$t_kill" "$t_end")
+  le "$lat" "$(awk -v p="$POSE_TIMEOUT" 'BEGIN { print p + 1.0 }')"
+  check "$name: stop latency" $? "$lat s from SIG$sig to the final status at the client (pose_timeout $POSE_TIMEOUT s + 1 s allowed)"
+  kill -0 "${svc_pid[arm]}" 2>/dev/null
+  check "$name: ftwire-arm still up" $? "pid ${svc_pid[arm]}"
+}
+robot "$out/robot-kill.log"
+stop_test "stand-in killed" "$out/goto2.log" -0.077,-0.013,2.218,-13.991,0.334,-0.733 KILL
+
+# 3. The stand-in's pose stream dies mid-task (it still takes targets): same reason. Towards the
+#    first goal again (the arm is near the second one now).
+robot "$out/robot-mute.log"
+stop_test "pose stream muted" "$out/goto3.log" -0.017,-0.279,2.309,-15.396,-0.246,-0.112 USR1
+kill -TERM "$robot_pid"; wait "$robot_pid"
+rc=$?
+muted=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received.*/\1/p' "$out/robot-mute.log")
+[[ $rc -eq 0 && "${muted:-0}" -gt 0 ]]
+check "pose stream muted: stand-in alive" $? "exit $rc on SIGTERM, ${muted:-no summary: ?} targets received"
+
+# 4. Clean shutdown.
+for s in sim sensing arm; do kill -TERM "${svc_pid[$s]}"; done
+for s in sim sensing arm; do
+  wait "${svc_pid[$s]}"
+  rc=$?
+  check "ftwire-$s exits on SIGTERM" $rc "exit $rc"
+done
 pids=()
-echo "$((6 - fail)) passed, $fail failed"
+echo "$((total - fail)) passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -34,7 +34,7 @@ inline constexpr int kE2eSecure = 153;           ///< tests/e2e demo --secure
 inline constexpr int kRos2Interop = 160;  ///< tests/integration/ros2_interop Cyclone peer, loopback only
 inline constexpr int kRos2InteropDefault =
     161;                              ///< tests/integration/ros2_interop Cyclone peer, default transports
-inline constexpr int kPoseArm = 162;  ///< tests/integration/ros2_interop PoseStamped arm driver + Cyclone arm
+inline constexpr int kPoseArm = 163;  ///< tests/integration/ros2_interop PoseStamped arm driver + Cyclone arm
 inline constexpr int kViewFoxglove = 165;  ///< tests/integration/view Foxglove client
 inline constexpr int kViewClients = 166;   ///< tests/integration/view bad and stuck clients
 inline constexpr int kViewPage = 167;      ///< tests/integration/view web page in Chromium
