@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -81,16 +82,26 @@ void PoseStampedArmDriver::on_pose(bool base, const geometry_msgs::msg::PoseStam
   if (!base_wire_world_) return;
   const control::Pose second_wire_world = dds::from_msg(m.pose()) * cfg_.second_wire_in_tool;
   // Freshness of b is that of its older part: a silent base stream makes b stale too.
-  monitor_.measured(base_wire_world_->inverse() * second_wire_world, std::min(now, base_ns_),
+  measured_ns_ = std::min(now, base_ns_);
+  monitor_.measured(base_wire_world_->inverse() * second_wire_world, measured_ns_,
                     base_wire_world_->linear());
 }
 
 bool PoseStampedArmDriver::send(const control::Pose& target, std::uint64_t command_id) {
   std::lock_guard lock(mutex_);
   if (!base_wire_world_) return false;  // no frame to express the target in yet
+  const std::int64_t now = steady_ns();
+  monitor_.commanded(target, command_id, now);
+  state_ = monitor_.state(now);  // refused at once if the measured poses are stale
+  const double age_s = static_cast<double>(now - measured_ns_) * 1e-9;
+  if (age_s > cfg_.pose_timeout_s) {
+    // The base frame and b are where the arm was, not where it is: no target from them (a hold
+    // included). The arm keeps the last target sent on fresh poses; the task fails "driver".
+    spdlog::warn("ftwire-arm: target {} not sent: no measured pose for {:.2f} s (pose_timeout {} s)",
+                 command_id, age_s, cfg_.pose_timeout_s);
+    return false;
+  }
   target_tool_world_ = *base_wire_world_ * target * cfg_.second_wire_in_tool.inverse();
-  monitor_.commanded(target, command_id, steady_ns());
-  state_ = monitor_.state(steady_ns());
   return publish_target_locked();
 }
 

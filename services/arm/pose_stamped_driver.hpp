@@ -5,8 +5,10 @@
 /// geometry_msgs/PoseStamped. The pose frames are the tools'; the wire frames are fixed offsets
 /// in them. Whether the arm has reached a command, is moving, or failed it (not reached within
 /// command_timeout, no measured pose for pose_timeout) is control::PoseCommandMonitor's rule, so
-/// ftwire-arm's safety stops apply unchanged. The target is resent at republish_hz (watchdogs of
-/// streaming controllers); a state report goes to `on_state` every 10 ms.
+/// ftwire-arm's safety stops apply unchanged. No target (nor hold) is computed from measured
+/// poses older than pose_timeout: send() refuses it and the command fails at once. The target is
+/// resent at republish_hz (watchdogs of streaming controllers); a state report goes to
+/// `on_state` every 10 ms.
 #include <geometry_msgs/msg/PoseStampedPubSubTypes.h>
 
 #include <atomic>
@@ -46,6 +48,7 @@ class PoseStampedArmDriver : public control::Driver {
   control::PoseCommandMonitor monitor_;
   std::optional<control::Pose> base_wire_world_;  ///< latest measured base wire frame in the world
   std::int64_t base_ns_ = 0;
+  std::int64_t measured_ns_ = 0;                    ///< freshness of the latest b (its older part), steady ns
   std::optional<control::Pose> target_tool_world_;  ///< latest target of the second tool in the world
   std::optional<control::DriverState> state_;
   std::int64_t last_publish_ns_ = 0;

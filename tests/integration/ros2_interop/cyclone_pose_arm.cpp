@@ -10,7 +10,9 @@
 ///          [--max-linear m/s] [--max-angular rad/s] [--rate hz] [--base-wire-in-tool x,y,z,qw,qx,qy,qz]
 ///          [--second-wire-in-tool …] [--mute-after-targets n] [--duration s]
 /// --mute-after-targets n: stop publishing measured poses after the n-th target (a dead robot
-/// driver: ftwire-arm must stop the task); SIGUSR1 does the same from then on. Prints a summary line at the
+/// driver: ftwire-arm must stop the task); SIGUSR1 does the same from then on. Targets that differ
+/// from the previous one and arrive later than --mute-grace s (default 0.5) after muting are
+/// counted: ftwire-arm must compute no new target from stale measured poses. Prints a summary line at the
 /// end (SIGTERM/SIGINT or
 /// --duration; flushed, the test parses it); exit 0. The summary also gives the targets' arrival
 /// rate and largest gap, how far the second gripper moved, and how many GripperCommands came
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
   double rate = 50;
   double duration = 600;
   long mute_after = -1;
+  double mute_grace = 0.5;
   Pose base_off;
   Pose second_off;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -77,6 +80,8 @@ int main(int argc, char** argv) {
       rate = numbers(v, 1, k.c_str())[0];
     } else if (k == "--duration") {
       duration = numbers(v, 1, k.c_str())[0];
+    } else if (k == "--mute-grace") {
+      mute_grace = numbers(v, 1, k.c_str())[0];
     } else if (k == "--mute-after-targets") {
       mute_after = static_cast<long>(numbers(v, 1, k.c_str())[0]);
     } else if (k == "--base-wire-in-tool") {
@@ -121,13 +126,16 @@ int main(int argc, char** argv) {
   double max_gap_s = 0;
   std::optional<Pose> start_wire;  // the second wire frame when first measured
   double moved_m = 0;              // largest distance of the second wire frame from start_wire
+  double muted_since_s = -1;       // when the pose stream went silent (steady clock, s)
+  long new_targets_muted = 0;      // targets different from the previous one, mute_grace after that
+  auto muted = [&] { return g_mute || (mute_after >= 0 && targets >= mute_after); };
 
   auto publish_measured = [&](const ArmState& m) {
     base_wire = from_msg(m.base_world);
     second_wire = from_msg(m.second_world);
     if (!start_wire) start_wire = second_wire;
     moved_m = std::max(moved_m, distance(start_wire->p, second_wire->p));
-    if (g_mute || (mute_after >= 0 && targets >= mute_after)) return;  // a dead robot driver
+    if (muted()) return;  // a dead robot driver
     PoseStamped ps{};
     wall_stamp(&ps.header.stamp.sec, &ps.header.stamp.nanosec);
     ps.header.frame_id = const_cast<char*>("world");
@@ -140,19 +148,24 @@ int main(int argc, char** argv) {
   Reader<ArmState> arm(pp, &wire_msgs_msg_dds__ArmState__desc, "rt/wire/arm_state", Role::kSensor,
                        [&](const ArmState& m, double) { publish_measured(m); });
   // A ROS 2 controller's command subscription: reliable, keep last 1.
-  Reader<PoseStamped> target(pp, &geometry_msgs_msg_dds__PoseStamped__desc, target_topic.c_str(),
-                             Role::kCommand, [&](const PoseStamped& m, double) {
-                               if (std::strcmp(m.header.frame_id, "world") != 0) {
-                                 ++frame_errors;
-                                 return;
-                               }
-                               target_wire = compose(from_msg(m.pose), second_off);
-                               const double t = now_s();
-                               if (targets == 0) first_target_s = t;
-                               if (targets > 0) max_gap_s = std::max(max_gap_s, t - last_target_s);
-                               last_target_s = t;
-                               ++targets;
-                             });
+  Reader<PoseStamped> target(
+      pp, &geometry_msgs_msg_dds__PoseStamped__desc, target_topic.c_str(), Role::kCommand,
+      [&](const PoseStamped& m, double) {
+        if (std::strcmp(m.header.frame_id, "world") != 0) {
+          ++frame_errors;
+          return;
+        }
+        const Pose next_target = compose(from_msg(m.pose), second_off);
+        const double t = now_s();
+        if (muted_since_s >= 0 && t > muted_since_s + mute_grace && target_wire &&
+            (distance(next_target.p, target_wire->p) > 1e-9 || angle(next_target.q, target_wire->q) > 1e-9))
+          ++new_targets_muted;
+        target_wire = next_target;
+        if (targets == 0) first_target_s = t;
+        if (targets > 0) max_gap_s = std::max(max_gap_s, t - last_target_s);
+        last_target_s = t;
+        ++targets;
+      });
   // Every GripperCommand on the simulator's topic, this process's own included (local delivery):
   // one from any other writer means something else than this stand-in drove the arm.
   dds_instance_handle_t own_handle = 0;
@@ -178,6 +191,7 @@ int main(int argc, char** argv) {
     arm.poll();
     target.poll();
     command_echo.poll();
+    if (muted_since_s < 0 && muted()) muted_since_s = now_s();
     if (now_s() >= next) {
       next += dt;
       if (!setpoint && second_wire) setpoint = second_wire;
@@ -212,10 +226,10 @@ int main(int argc, char** argv) {
   std::printf(
       "cyclone_pose_arm: %ld targets received, %ld GripperCommands sent, %ld pose pairs published, "
       "%ld targets in a wrong frame; targets over %.2f s at %.1f Hz, largest gap %.3f s; second gripper "
-      "moved %.1f mm; GripperCommands seen: %ld own, %ld foreign\n",
+      "moved %.1f mm; GripperCommands seen: %ld own, %ld foreign; %ld new targets while muted\n",
       targets, commands, poses_published, frame_errors, span,
       targets > 1 && span > 0 ? (targets - 1) / span : 0.0, max_gap_s, moved_m * 1e3, own_seen,
-      foreign_commands);
+      foreign_commands, new_targets_muted);
   std::fflush(stdout);
   dds_delete(pp);
   return 0;

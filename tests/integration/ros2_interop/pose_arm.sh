@@ -11,7 +11,9 @@
 #      simulator got came from the stand-in.
 #   2. The stand-in is killed (SIGKILL) mid-task: the task ends FAILED with the driver's
 #      "no measured pose" reason within pose_timeout + 1 s, ftwire-arm stays up.
-#   3. The stand-in's pose stream dies mid-task (SIGUSR1: it still takes targets): same.
+#   3. The stand-in's pose stream dies mid-task (SIGUSR1: it still takes targets): same; a new
+#      task then fails at its first move, and no new target reaches the stand-in (none computed
+#      from stale poses, the hold included).
 #   4. ftwire-arm, ftwire-sim, ftwire-sensing exit 0 on SIGTERM.
 #
 # usage: pose_arm.sh --bin DIR --source-dir DIR --domain N --out DIR
@@ -119,8 +121,8 @@ kill -TERM "$robot_pid"; wait "$robot_pid"
 rc=$?
 summary="$(grep '^cyclone_pose_arm: ' "$out/robot.log" | tail -n 1)"
 echo "${summary:-robot.log: no summary line}"
-fields=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received, \([0-9]*\) GripperCommands sent, \([0-9]*\) pose pairs published, \([0-9]*\) targets in a wrong frame; targets over \([0-9.]*\) s at \([0-9.]*\) Hz, largest gap \([0-9.]*\) s; second gripper moved \([0-9.]*\) mm; GripperCommands seen: \([0-9]*\) own, \([0-9]*\) foreign$/\1 \2 \3 \4 \5 \6 \7 \8 \9/p' <<<"$summary")
-foreign=$(sed -n 's/.* own, \([0-9]*\) foreign$/\1/p' <<<"$summary")
+fields=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received, \([0-9]*\) GripperCommands sent, \([0-9]*\) pose pairs published, \([0-9]*\) targets in a wrong frame; targets over \([0-9.]*\) s at \([0-9.]*\) Hz, largest gap \([0-9.]*\) s; second gripper moved \([0-9.]*\) mm; GripperCommands seen: \([0-9]*\) own, \([0-9]*\) foreign; [0-9]* new targets while muted$/\1 \2 \3 \4 \5 \6 \7 \8 \9/p' <<<"$summary")
+foreign=$(sed -n 's/.* own, \([0-9]*\) foreign;.*/\1/p' <<<"$summary")
 [[ $rc -eq 0 && -n "$fields" && -n "$foreign" ]]
 check "stand-in summary" $? "exit $rc on SIGTERM, summary parsed"
 read -r n_targets n_commands n_poses n_wrong span rate gap moved own <<<"${fields:-0 0 0 1 0 0 9 0 0}"
@@ -169,11 +171,22 @@ stop_test "stand-in killed" "$out/goto2.log" -0.077,-0.013,2.218,-13.991,0.334,-
 #    first goal again (the arm is near the second one now).
 robot "$out/robot-mute.log"
 stop_test "pose stream muted" "$out/goto3.log" -0.017,-0.279,2.309,-15.396,-0.246,-0.112 USR1
+# A new task while the pose stream is still dead: fails at its first move, nothing new sent.
+t0=$(now)
+timeout 60 "$bin/ftwire" goto --wrench=-0.077,-0.013,2.218,-13.991,0.334,-0.733 --domain "$domain" \
+  >"$out/goto4.log" 2>&1
+rc=$?
+goto_s=$(elapsed "$t0" "$(now)")
+why=$(grep -o 'failed: .*' "$out/goto4.log" | tail -n 1)
+[[ $rc -ne 0 ]] && grep -q "failed: driver: the arm refused: no measured pose" "$out/goto4.log"
+check "task on a dead pose stream: FAILED for the driver" $? "ftwire goto exit $rc in $goto_s s: ${why:-no failure reported}"
 kill -TERM "$robot_pid"; wait "$robot_pid"
 rc=$?
-muted=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received.*/\1/p' "$out/robot-mute.log")
-[[ $rc -eq 0 && "${muted:-0}" -gt 0 ]]
-check "pose stream muted: stand-in alive" $? "exit $rc on SIGTERM, ${muted:-no summary: ?} targets received"
+summary="$(grep '^cyclone_pose_arm: ' "$out/robot-mute.log" | tail -n 1)"
+muted=$(sed -n 's/^cyclone_pose_arm: \([0-9]*\) targets received.*/\1/p' <<<"$summary")
+new_targets=$(sed -n 's/.*; \([0-9]*\) new targets while muted$/\1/p' <<<"$summary")
+[[ $rc -eq 0 && "${muted:-0}" -gt 0 && "${new_targets:-1}" -eq 0 ]]
+check "no target from stale poses" $? "stand-in exit $rc on SIGTERM, ${muted:-?} targets received, ${new_targets:-?} new ones later than 0.5 s after its pose stream died (ftwire-arm holds nothing, computes nothing from stale poses)"
 
 # 4. Clean shutdown.
 for s in sim sensing arm; do kill -TERM "${svc_pid[$s]}"; done
