@@ -71,7 +71,7 @@ cleanup() {
 trap cleanup EXIT
 declare -A svc_pid
 for s in sim sensing arm; do
-  timeout -s TERM 170 "$bin/ftwire-$s" --config "$out/ftwire.yaml" --domain "$domain" >"$out/$s.log" 2>&1 &
+  timeout -s TERM 100 "$bin/ftwire-$s" --config "$out/ftwire.yaml" --domain "$domain" >"$out/$s.log" 2>&1 &
   svc_pid[$s]=$!
   pids+=($!)
 done
@@ -82,7 +82,7 @@ robot() {  # robot LOG [options]: starts the stand-in, sets robot_pid
   shift
   (exec "$bin/cyclone_pose_arm" --domain "$domain" --target-topic rt/robot/right/target_pose \
     --base-topic rt/robot/left/pose --second-topic rt/robot/right/pose --max-linear 0.1 --max-angular 0.5 \
-    --base-wire-in-tool "$BASE_OFF" --second-wire-in-tool "$SECOND_OFF" --duration 150 "$@") >"$log" 2>&1 &
+    --base-wire-in-tool "$BASE_OFF" --second-wire-in-tool "$SECOND_OFF" --duration 100 "$@") >"$log" 2>&1 &
   robot_pid=$!
   pids+=($robot_pid)
 }
@@ -110,7 +110,7 @@ check() {  # check NAME CONDITION-EXIT-CODE DETAIL
 robot "$out/robot.log"
 sleep 1  # discovery between the two vendors
 t0=$(now)
-timeout 120 "$bin/ftwire" goto --wrench=-0.017,-0.279,2.309,-15.396,-0.246,-0.112 --domain "$domain" \
+timeout 30 "$bin/ftwire" goto --wrench=-0.017,-0.279,2.309,-15.396,-0.246,-0.112 --domain "$domain" \
   >"$out/goto1.log" 2>&1
 rc=$?
 goto_s=$(elapsed "$t0" "$(now)")
@@ -137,7 +137,7 @@ check "loop closed through the Cyclone stand-in" $? "$n_commands GripperCommands
 stop_test() {  # stop_test NAME GOTO-LOG WRENCH SIGNAL: one task, SIGNAL (KILL, USR1) to the stand-in mid-task
   local name="$1" log="$2" wrench="$3" sig="$4" t_kill t_end rc
   sleep 1
-  timeout 60 "$bin/ftwire" goto --wrench="$wrench" --domain "$domain" >"$log" 2>&1 &
+  timeout 15 "$bin/ftwire" goto --wrench="$wrench" --domain "$domain" >"$log" 2>&1 &
   local goto_pid=$!
   for _ in $(seq 300); do  # mid-task: once ftwire-arm reports its third step
     grep -qE '^running +step +3 ' "$log" && break
@@ -173,7 +173,7 @@ robot "$out/robot-mute.log"
 stop_test "pose stream muted" "$out/goto3.log" -0.017,-0.279,2.309,-15.396,-0.246,-0.112 USR1
 # A new task while the pose stream is still dead: fails at its first move, nothing new sent.
 t0=$(now)
-timeout 60 "$bin/ftwire" goto --wrench=-0.077,-0.013,2.218,-13.991,0.334,-0.733 --domain "$domain" \
+timeout 15 "$bin/ftwire" goto --wrench=-0.077,-0.013,2.218,-13.991,0.334,-0.733 --domain "$domain" \
   >"$out/goto4.log" 2>&1
 rc=$?
 goto_s=$(elapsed "$t0" "$(now)")
