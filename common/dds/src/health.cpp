@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstdio>
 
 #include "ftwire/dds/process_stats.hpp"
 #include "ftwire/dds/time.hpp"
@@ -12,7 +13,8 @@ namespace ftwire::dds {
 
 HealthPublisher::HealthPublisher(std::shared_ptr<Participant> participant, std::string service,
                                  double rate_hz)
-    : writer_(std::move(participant), topics::kHealth, Role::kHealth),
+    : participant_(participant),
+      writer_(std::move(participant), topics::kHealth, Role::kHealth),
       service_(std::move(service)),
       period_s_(rate_hz > 0.0 ? 1.0 / rate_hz : 1.0),
       last_cpu_(cpu_seconds()),
@@ -46,12 +48,26 @@ void HealthPublisher::publish_now() {
   h.service(service_);
   h.host(host_);
   h.pid(static_cast<uint32_t>(getpid()));
-  h.state(static_cast<uint8_t>(state_.load()));
+  HealthState state = state_.load();
   h.rate_in(static_cast<double>(in - last_in_) / dt);
   h.rate_out(static_cast<double>(out - last_out_) / dt);
+  const auto peers = participant_->peers();
+  h.peers(static_cast<uint32_t>(peers.size()));
+  std::string stalled;
+  for (const auto& p : peers) {
+    if (p.authenticated || p.age_s < kHandshakeStallS) continue;
+    h.peers_unauthenticated().push_back(p.name);
+    if (stalled.empty()) {
+      char age[32];
+      std::snprintf(age, sizeof age, "%.1f", p.age_s);
+      stalled = "DDS Security handshake with '" + p.name + "' not complete " + age + " s after its discovery";
+    }
+  }
+  if (!stalled.empty() && state == HealthState::kOk) state = HealthState::kDegraded;
+  h.state(static_cast<uint8_t>(state));
   {
     std::lock_guard lock(mutex_);
-    h.last_error(last_error_);
+    h.last_error(last_error_.empty() ? stalled : last_error_);
   }
   h.rss_mib(resident_mib());
   h.cpu_percent(100.0 * (cpu - last_cpu_) / dt);

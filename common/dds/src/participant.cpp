@@ -5,10 +5,14 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -215,6 +219,114 @@ void add_security(const SecurityConfig& s, fd::DomainParticipantQos& qos) {
 }
 }  // namespace
 
+/// Turns Fast DDS's participant-level callbacks into the one-line reports of
+/// ParticipantConfig::on_discovery and keeps the table of remote participants behind peers().
+/// Writers have no listener of their own, so their matches arrive here; readers report theirs
+/// from Subscriber's listener.
+class Participant::DiscoveryListener : public fd::DomainParticipantListener {
+ public:
+  DiscoveryListener(const Participant* owner, bool secure) : owner_(owner), secure_(secure) {}
+
+  void on_participant_discovery(fd::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+    const std::string prefix = to_string(info.info.m_guid.guidPrefix);
+    const std::string name = info.info.m_participantName.to_string();
+    const char* what = "discovered";
+    {
+      std::lock_guard lock(mutex_);
+      switch (info.status) {
+        case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT: {
+          auto& r = peers_[prefix];
+          r.name = name;
+          r.since = std::chrono::steady_clock::now();
+          r.authenticated = r.authenticated || !secure_;  // the handshake may be reported first
+          r.order = next_order_++;
+          break;
+        }
+        case rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
+          what = "removed";
+          peers_.erase(prefix);
+          break;
+        case rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT:
+          what = "dropped (lease expired)";
+          peers_.erase(prefix);
+          break;
+        default:  // a changed QoS
+          return;
+      }
+    }
+    owner_->report_discovery("participant '" + name + "' (" + prefix + ") " + what);
+  }
+#if HAVE_SECURITY
+  void onParticipantAuthentication(fd::DomainParticipant*,
+                                   rtps::ParticipantAuthenticationInfo&& info) override {
+    const std::string prefix = to_string(info.guid.guidPrefix);
+    const bool ok = info.status == rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+    std::string name;
+    {
+      std::lock_guard lock(mutex_);
+      if (ok) {
+        auto& r = peers_[prefix];
+        r.authenticated = true;
+        name = r.name;
+      } else if (auto it = peers_.find(prefix); it != peers_.end()) {
+        name = it->second.name;
+      }
+    }
+    owner_->report_discovery("participant " + (name.empty() ? std::string() : "'" + name + "' ") + "(" +
+                             prefix + ") " + (ok ? "authenticated" : "refused by DDS Security"));
+  }
+#endif
+  void on_publication_matched(fd::DataWriter* writer, const fd::PublicationMatchedStatus& s) override {
+    owner_->report_discovery("writer " + writer->get_topic()->get_name() + ": " +
+                             std::to_string(s.current_count) + " reader(s) matched (" +
+                             (s.current_count_change >= 0 ? "+" : "") +
+                             std::to_string(s.current_count_change) + ")");
+  }
+
+  std::vector<Peer> peers() const {
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::uint64_t, Peer>> ordered;
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [prefix, r] : peers_) {
+        if (r.order == 0) continue;  // authenticated but not (yet) reported as discovered
+        ordered.emplace_back(
+            r.order,
+            Peer{r.name, prefix, std::chrono::duration<double>(now - r.since).count(), r.authenticated});
+      }
+    }
+    std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<Peer> out;
+    out.reserve(ordered.size());
+    for (auto& entry : ordered) out.push_back(std::move(entry.second));
+    return out;
+  }
+
+ private:
+  struct Record {
+    std::string name;
+    std::chrono::steady_clock::time_point since;
+    bool authenticated = false;
+    std::uint64_t order = 0;  ///< discovery order; 0 until discovered
+  };
+  static std::string to_string(const rtps::GuidPrefix_t& p) {
+    std::ostringstream s;
+    s << p;
+    return s.str();
+  }
+  const Participant* owner_;
+  const bool secure_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Record> peers_;
+  std::uint64_t next_order_ = 1;
+};
+
+Participant::Participant(ParticipantConfig config)
+    : config_(std::move(config)),
+      listener_(std::make_unique<DiscoveryListener>(this, config_.security.enabled)) {}
+
+std::vector<Peer> Participant::peers() const { return listener_->peers(); }
+
 std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config, std::string* error) {
   std::string scratch;
   if (error == nullptr) error = &scratch;
@@ -239,7 +351,11 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
   std::shared_ptr<Participant> self(new Participant(config));
   auto& log = FastDdsErrors::instance();
   log.begin("SECURITY");
-  self->participant_ = factory->create_participant(static_cast<fd::DomainId_t>(config.domain_id), qos);
+  // Always listening (peers() and the health report need it); only the writers' matches come
+  // through the mask, data callbacks stay with each reader.
+  self->participant_ =
+      factory->create_participant(static_cast<fd::DomainId_t>(config.domain_id), qos, self->listener_.get(),
+                                  fd::StatusMask::publication_matched());
   const auto security_error = log.end();
   if (self->participant_ == nullptr) {
     *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
@@ -274,6 +390,7 @@ fd::Topic* Participant::topic(std::string_view name, const fd::TypeSupport& type
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
+  participant_->set_listener(nullptr);  // no discovery reports during teardown
   // Endpoints were deleted by their owners (they hold a shared_ptr to this object).
   if (publisher_ != nullptr) participant_->delete_publisher(publisher_);
   if (subscriber_ != nullptr) participant_->delete_subscriber(subscriber_);

@@ -1,6 +1,7 @@
 #include "ftwire/service/service.hpp"
 
 #include <signal.h>
+#include <spdlog/spdlog.h>
 
 #include <ctime>
 #include <iostream>
@@ -90,6 +91,8 @@ int run_service(Service& service, int argc, char** argv) {
     if (!discovery.empty()) pc.discovery_server = discovery;
     if (!secure.empty()) pc.security = dds::security_from_dir(secure, name);
     if (auto bad = pc.validate()) throw config::ConfigError("config error: " + *bad);
+    // Discovery in the service's log: a peer that never matches is then visible as such.
+    pc.on_discovery = [name](const std::string& line) { spdlog::info("{}: dds: {}", name, line); };
     section = root.section(name);
     service.configure(section);
   } catch (const config::ConfigError& e) {

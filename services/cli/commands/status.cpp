@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "command_registry.hpp"
@@ -46,26 +47,32 @@ int run_status(const StatusOptions& o) {
     latest[h.service() + "@" + h.host() + ":" + std::to_string(h.pid())] = h;
   }
   if (o.json) {
-    std::printf("[");
-    bool first = true;
+    auto all = nlohmann::json::array();
     for (const auto& [key, h] : latest) {
-      std::printf(
-          "%s{\"service\":\"%s\",\"host\":\"%s\",\"pid\":%u,\"state\":\"%s\",\"rate_in\":%.1f,"
-          "\"rate_out\":%.1f,\"rss_mib\":%.1f,\"cpu_percent\":%.1f,\"uptime\":%.1f}",
-          first ? "" : ",", h.service().c_str(), h.host().c_str(), h.pid(), state_name(h.state()),
-          h.rate_in(), h.rate_out(), h.rss_mib(), h.cpu_percent(), h.uptime());
-      first = false;
+      all.push_back({{"service", h.service()},
+                     {"host", h.host()},
+                     {"pid", h.pid()},
+                     {"state", state_name(h.state())},
+                     {"rate_in", h.rate_in()},
+                     {"rate_out", h.rate_out()},
+                     {"rss_mib", h.rss_mib()},
+                     {"cpu_percent", h.cpu_percent()},
+                     {"uptime", h.uptime()},
+                     {"last_error", h.last_error()},
+                     {"peers", h.peers()},
+                     {"peers_unauthenticated", h.peers_unauthenticated()}});
     }
-    std::printf("]\n");
+    // Names and errors come from the network: replaced, not trusted, when not UTF-8.
+    std::printf("%s\n", all.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   } else if (latest.empty()) {
     std::printf("no ftwire services seen on DDS domain %d within %.1f s\n", o.dds.domain, o.wait_s);
   } else {
-    std::printf("%-18s %-14s %7s %-9s %9s %9s %8s %6s %8s  %s\n", "SERVICE", "HOST", "PID", "STATE", "IN/s",
-                "OUT/s", "RSS MiB", "CPU%", "UPTIME", "LAST ERROR");
+    std::printf("%-18s %-14s %7s %-9s %9s %9s %8s %6s %8s %5s  %s\n", "SERVICE", "HOST", "PID", "STATE",
+                "IN/s", "OUT/s", "RSS MiB", "CPU%", "UPTIME", "PEERS", "LAST ERROR");
     for (const auto& [key, h] : latest) {
-      std::printf("%-18s %-14s %7u %-9s %9.1f %9.1f %8.1f %6.1f %7.0fs  %s\n", h.service().c_str(),
+      std::printf("%-18s %-14s %7u %-9s %9.1f %9.1f %8.1f %6.1f %7.0fs %5u  %s\n", h.service().c_str(),
                   h.host().c_str(), h.pid(), state_name(h.state()), h.rate_in(), h.rate_out(), h.rss_mib(),
-                  h.cpu_percent(), h.uptime(), h.last_error().c_str());
+                  h.cpu_percent(), h.uptime(), h.peers(), h.last_error().c_str());
     }
   }
   return latest.empty() ? 1 : 0;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -192,6 +193,7 @@ void System::wait_healthy(bool sensor_check, std::chrono::seconds timeout) {
     std::this_thread::sleep_for(50ms);
   }
   say("all services healthy");
+  if (!security_dir_.empty()) wait_authenticated(timeout);
   if (!sensor_check) return;
   // Sensor chain check against the truth (evaluation only): mean of the wire state over 0.5 s.
   sleep_checked(1000ms);
@@ -222,8 +224,94 @@ void System::wait_healthy(bool sensor_check, std::chrono::seconds timeout) {
   }
 }
 
+void System::wait_authenticated(std::chrono::seconds timeout) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto end = t0 + timeout;
+  const auto place = [&](const std::string& n) { return std::find(services_.begin(), services_.end(), n); };
+  std::map<std::string, wire_msgs::msg::Health> last;
+  int restarts = 0;
+  while (true) {
+    check();
+    for (auto& h : health_->take_all()) last[h.service()] = std::move(h);
+    bool complete = true;
+    std::string reporter;
+    std::string peer;
+    for (const auto& name : services_) {
+      const auto it = last.find(name);
+      // Each service sees the others and this process (more is fine: an operator's CLI).
+      if (it == last.end() || (it->second.state() != 1 && it->second.state() != 2) ||
+          it->second.peers() < services_.size() || !it->second.peers_unauthenticated().empty()) {
+        complete = false;
+      }
+      if (it == last.end()) continue;
+      for (const auto& p : it->second.peers_unauthenticated()) {
+        if (place(p) != services_.end() || p == client_) {
+          reporter = name;
+          peer = p;
+        }
+      }
+    }
+    if (complete) break;
+    if (!peer.empty()) {
+      if (restarts == 3)
+        throw Abort("DDS Security: the handshake of " + reporter + " with " + peer + " stalled again");
+      const std::string victim = (peer == client_ || place(reporter) > place(peer)) ? reporter : peer;
+      say("DDS Security: the handshake of " + reporter + " with " + peer + " stalled; restarting " + victim);
+      kill_child(victim, SIGTERM);
+      restart_child(victim);
+      ++restarts;
+      last.clear();  // reports from before the restart name the old participant
+      end = std::chrono::steady_clock::now() + timeout;
+    }
+    if (std::chrono::steady_clock::now() > end) {
+      throw Abort("DDS Security: services not all authenticated with each other within " +
+                  std::to_string(timeout.count()) + " s");
+    }
+    std::this_thread::sleep_for(100ms);
+  }
+  char line[128];
+  std::snprintf(line, sizeof line,
+                "DDS Security: every service authenticated every other (%.1f s, %d restart(s))",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), restarts);
+  say(line);
+}
+
 Identified System::identify(const IdentifyOptions& o) {
   const auto t = std::chrono::steady_clock::now();
+  for (int attempt = 1;; ++attempt) {
+    excite(o, attempt, t);
+    const auto p = params_->latest();
+    if (attempt >= o.attempts || (p && p->converged())) break;
+    // Another excitation from other poses; ftwire-identify keeps the samples it has (its
+    // estimate is refit over all of them).
+    say("identification did not converge: exciting again (attempt " + std::to_string(attempt + 1) + " of " +
+        std::to_string(o.attempts) + ")");
+  }
+  // Freeze the estimate: the tasks that follow run on it, and their samples (taken at every rest)
+  // must not change the model under a running task.
+  if (o.hold) command("ftwire-identify", "hold");
+  Identified r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  // The latched parameters are the result; the command's JSON says whether they converged.
+  const auto p = params_->latest();
+  if (!p) throw Abort("identification produced no parameters (logs: " + dir_ + "/logs/identify-excite.*)");
+  r.params.c = {p->c()[0], p->c()[1], p->c()[2]};
+  r.params.L = p->length();
+  r.c = p->c();
+  r.sigma_c = p->sigma_c();
+  r.sigma_length = p->sigma_length();
+  r.converged = p->converged();
+  r.samples = p->samples();
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "identified c = (%.4f, %.4f, %.4f) N·m², L = %.4f m (%s, %u samples, %.1f s)", p->c()[0],
+                p->c()[1], p->c()[2], p->length(), p->converged() ? "converged" : "not converged",
+                p->samples(), r.seconds);
+  say(line);
+  return r;
+}
+
+void System::excite(const IdentifyOptions& o, int attempt, std::chrono::steady_clock::time_point t) {
   const std::string bin = process::executable_dir();
   char nominal[64];
   std::snprintf(nominal, sizeof nominal, "%.6g", o.nominal_c);
@@ -233,7 +321,7 @@ Identified System::identify(const IdentifyOptions& o) {
                                 "--domain",
                                 std::to_string(domain_),
                                 "--seed",
-                                std::to_string(seed_),
+                                std::to_string(seed_ + 1000 * (attempt - 1)),
                                 "--poses",
                                 std::to_string(o.poses),
                                 "--timeout",
@@ -249,7 +337,8 @@ Identified System::identify(const IdentifyOptions& o) {
                                 "--max-rotation",
                                 std::to_string(o.max_rotation)};
   if (!security_dir_.empty()) argv.insert(argv.end(), {"--secure", security_dir_});
-  process::ChildProcess ex(argv, {}, dir_ + "/logs", "identify-excite");
+  process::ChildProcess ex(argv, {}, dir_ + "/logs",
+                           attempt == 1 ? "identify-excite" : "identify-excite-" + std::to_string(attempt));
   say("identification: exciting the wire (ftwire identify --excite)");
   while (!ex.wait(0ms)) {
     try {
@@ -265,28 +354,6 @@ Identified System::identify(const IdentifyOptions& o) {
     }
     std::this_thread::sleep_for(50ms);
   }
-  // Freeze the estimate: the tasks that follow run on it, and their samples (taken at every rest)
-  // must not change the model under a running task.
-  if (o.hold) command("ftwire-identify", "hold");
-  Identified r;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  // The latched parameters are the result; the command's JSON says whether they converged.
-  const auto p = params_->latest();
-  if (!p) throw Abort("identification produced no parameters: " + ex.stdout_text() + ex.stderr_text());
-  r.params.c = {p->c()[0], p->c()[1], p->c()[2]};
-  r.params.L = p->length();
-  r.c = p->c();
-  r.sigma_c = p->sigma_c();
-  r.sigma_length = p->sigma_length();
-  r.converged = p->converged();
-  r.samples = p->samples();
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "identified c = (%.4f, %.4f, %.4f) N·m², L = %.4f m (%s, %u samples, %.1f s)", p->c()[0],
-                p->c()[1], p->c()[2], p->length(), p->converged() ? "converged" : "not converged",
-                p->samples(), r.seconds);
-  say(line);
-  return r;
 }
 
 std::optional<geometry::Vec6> System::valid_wire_state(int tries) {
@@ -359,10 +426,10 @@ TaskResult System::wait_task(std::uint64_t request_id, double timeout_s,
   return r;
 }
 
-int System::kill_child(const std::string& name) {
+int System::kill_child(const std::string& name, int signo) {
   for (std::size_t i = 0; i < children_.size(); ++i) {
     if (children_[i].first != name) continue;
-    children_[i].second->signal(SIGKILL);
+    children_[i].second->signal(signo);
     const int rc = children_[i].second->terminate(5s);
     children_.erase(children_.begin() + static_cast<std::ptrdiff_t>(i));
     killed_[name] = i;

@@ -23,6 +23,7 @@
 #include <wire_msgs/msg/WireTruthPubSubTypes.h>
 
 #include <chrono>
+#include <csignal>
 #include <functional>
 #include <map>
 #include <memory>
@@ -63,6 +64,8 @@ struct IdentifyOptions {
   double max_rotation = 0.6;     ///< rad
   double limit_s = 180.0;        ///< whole step
   bool hold = true;              ///< afterwards, hold ftwire-identify's sampling (its `hold` verb)
+  /// Excitations at most: another one (other poses, the samples kept) while not converged.
+  int attempts = 2;
 };
 
 /// The latched WireParams after identification.
@@ -122,8 +125,9 @@ class System {
   /// Throws Abort when interrupted or when a child has exited (with its last stderr line).
   void check();
   void sleep_checked(std::chrono::milliseconds d);
-  /// Waits until every service reports a healthy state; then, with `sensor_check`, prints the
-  /// mean measured wire state against the truth (evaluation only).
+  /// Waits until every service reports a healthy state and, under DDS Security, until every
+  /// service has authenticated every other and this process (see wait_authenticated); then,
+  /// with `sensor_check`, prints the mean measured wire state against the truth (evaluation only).
   void wait_healthy(bool sensor_check, std::chrono::seconds timeout = std::chrono::seconds(60));
   /// Runs `ftwire identify --excite` and returns the latched parameters.
   Identified identify(const IdentifyOptions& o);
@@ -151,9 +155,10 @@ class System {
   TaskResult wait_task(std::uint64_t request_id, double timeout_s,
                        const std::function<void(const wire_msgs::msg::TaskStatus&)>& on_status = {},
                        const std::function<bool()>& poll = {});
-  /// SIGKILLs the child `name` (a fault), reaps it, and takes it off the supervision, so that
-  /// check() does not abort on it; returns its exit code (128 + 9). Throws Abort when unknown.
-  int kill_child(const std::string& name);
+  /// Sends `signo` to the child `name` (SIGKILL: a fault), reaps it (SIGKILL after 5 s), and
+  /// takes it off the supervision, so that check() does not abort on it; returns its exit code
+  /// (128 + 9 after SIGKILL). Throws Abort when unknown.
+  int kill_child(const std::string& name, int signo = SIGKILL);
   /// Starts a child killed by kill_child again (same command line; logs `<name>-<n>`), in its
   /// place in the stop order.
   void restart_child(const std::string& name);
@@ -173,6 +178,18 @@ class System {
   std::string shutdown();
 
  private:
+  /// Under DDS Security: waits until each service's health lists every other participant of
+  /// the system as authenticated. Fast DDS 2.9 never retries a handshake that stalled (seen on a
+  /// loaded 2-core machine: ftwire-sim and ftwire-arm discovered each other and never
+  /// authenticated, so the arm received no ArmState); a service whose health reports a stalled
+  /// handshake with another of ours is stopped (SIGTERM, so the others drop its participant) and
+  /// started again, whose fresh participant handshakes anew. Of the two, the one started later
+  /// goes (the simulator keeps its world); at most three restarts.
+  void wait_authenticated(std::chrono::seconds timeout);
+  /// One run of `ftwire identify --excite` (attempt 1, 2, …: its seed and log name); throws
+  /// Abort when the whole identification, started at `t`, exceeds o.limit_s.
+  void excite(const IdentifyOptions& o, int attempt, std::chrono::steady_clock::time_point t);
+
   std::string dir_;
   std::string client_;
   std::uint64_t seed_;

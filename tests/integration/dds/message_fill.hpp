@@ -297,6 +297,8 @@ inline void fill(wire_msgs::msg::Health& m, Filler& r) {
   m.cpu_percent(r.d());
   m.uptime(r.d());
   m.version(r.s());
+  m.peers(r.u32());
+  m.peers_unauthenticated({r.s(), r.s()});
 }
 inline void fill(wire_msgs::msg::Event& m, Filler& r) {
   fill(m.header(), r);

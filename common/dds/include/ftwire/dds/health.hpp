@@ -1,6 +1,7 @@
 #pragma once
 /// @file Health publisher: a thread that publishes wire_msgs/Health at a fixed rate (1 Hz by
-/// default) with state, message rates in and out, last error, resident memory and CPU use.
+/// default) with state, message rates in and out, last error, resident memory and CPU use, and
+/// what discovery sees: the peers alive and, under DDS Security, those whose handshake stalled.
 #include <wire_msgs/msg/HealthPubSubTypes.h>
 
 #include <atomic>
@@ -17,6 +18,12 @@
 namespace ftwire::dds {
 
 enum class HealthState : std::uint8_t { kStarting = 0, kOk = 1, kDegraded = 2, kError = 3, kStopping = 4 };
+
+/// A peer discovered this long ago (s) whose DDS Security handshake has not completed is
+/// reported in Health.peers_unauthenticated, and an ok service reports itself degraded: a
+/// handshake normally completes within 2 s, also on a loaded 2-core machine, and one that
+/// stalls (Fast DDS 2.9 does not retry it) leaves the pair without any topic.
+inline constexpr double kHandshakeStallS = 5.0;
 
 class HealthPublisher {
  public:
@@ -39,6 +46,7 @@ class HealthPublisher {
 
  private:
   void run();
+  std::shared_ptr<Participant> participant_;
   Publisher<wire_msgs::msg::HealthPubSubType> writer_;
   std::string service_;
   std::string host_;

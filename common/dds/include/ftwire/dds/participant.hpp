@@ -7,12 +7,14 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ftwire/dds/qos.hpp"
 #include "ftwire/dds/security.hpp"
@@ -32,9 +34,24 @@ struct ParticipantConfig {
   /// for networks without multicast.
   std::string discovery_server;
   SecurityConfig security;
+  /// Optional observer of discovery, one line per event: a remote participant discovered, lost
+  /// or dropped, authenticated or refused (DDS Security), and every change of the number of
+  /// remote endpoints matched with one of ours ("reader rt/wire/params: 1 writer(s) matched").
+  /// Called on the middleware's threads; what a service logs to tell a slow or failed discovery
+  /// from a silent peer.
+  std::function<void(const std::string&)> on_discovery;
 
   /// One-line description of the first invalid field, or nothing.
   [[nodiscard]] std::optional<std::string> validate() const;
+};
+
+/// A remote participant as this one's discovery sees it.
+struct Peer {
+  std::string name;         ///< its participant name (ftwire services use their own name)
+  std::string guid_prefix;  ///< RTPS GUID prefix, as Fast DDS prints it
+  double age_s = 0.0;       ///< s since it was discovered
+  /// DDS Security's handshake with it completed (always true without security).
+  bool authenticated = true;
 };
 
 class Participant {
@@ -53,6 +70,12 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const ParticipantConfig& config() const { return config_; }
+  /// Remote participants alive on the domain now, in discovery order.
+  std::vector<Peer> peers() const;
+  /// Passes one line to the configured discovery observer, if any.
+  void report_discovery(const std::string& line) const {
+    if (config_.on_discovery) config_.on_discovery(line);
+  }
 
   /// The topic `name` of the given type, created on first use (the type registered then).
   /// Returns nullptr if the name is already used with another type.
@@ -60,8 +83,10 @@ class Participant {
                                        Role role);
 
  private:
-  explicit Participant(ParticipantConfig config) : config_(std::move(config)) {}
+  class DiscoveryListener;
+  explicit Participant(ParticipantConfig config);
   ParticipantConfig config_;
+  std::unique_ptr<DiscoveryListener> listener_;  ///< reports to config_.on_discovery
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -108,6 +108,12 @@ class Subscriber {
                                       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
       owner_->deadlines_missed_.fetch_add(1);
     }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+      owner_->participant_->report_discovery(
+          "reader " + owner_->topic_name_ + ": " + std::to_string(s.current_count) + " writer(s) matched (" +
+          (s.current_count_change >= 0 ? "+" : "") + std::to_string(s.current_count_change) + ")");
+    }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
       if (s.not_alive_count_change > 0) owner_->liveliness_lost_.fetch_add(1);
