@@ -22,6 +22,18 @@ ftwire_require(CLI11)
 ftwire_require(nlohmann_json 3)
 ftwire_require(Threads)
 
+# libzstd (MCAP chunk compression, common/mcap): pkg-config only on Debian 12, wrapped in one target.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ZSTD QUIET IMPORTED_TARGET GLOBAL libzstd)
+endif()
+if(NOT ZSTD_FOUND)
+  message(FATAL_ERROR "ftwire: dependency 'libzstd' (libzstd-dev) not found: ${_ftwire_hint}")
+endif()
+if(NOT TARGET ftwire::zstd)
+  add_library(ftwire::zstd ALIAS PkgConfig::ZSTD)
+endif()
+
 find_program(FASTDDSGEN fastddsgen)
 if(NOT FASTDDSGEN)
   message(FATAL_ERROR "ftwire: program 'fastddsgen' not found: ${_ftwire_hint}")

@@ -25,7 +25,7 @@ declare -A GROUPS_PKGS=(
            libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
            libeigen3-dev libsundials-dev libompl-dev libfcl-dev libccd-dev
            libboost-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-program-options-dev
-           libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
+           libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libzstd-dev
            openssl"
   [torch]="libtorch-dev"
   [lint]="clang-format clang-tidy"
