@@ -1,8 +1,14 @@
 /// `ftwire record`: writes what is on the bus into a recording in the shared/data layout (issue
 /// #14, item 3), readable as is by `ftwire estimate --from` and `ftwire calibrate --from`.
 ///
-///   ftwire record --out DIR [--duration S] [--domain N] [--trigger markers|wire-state]
-///                 [--markers V] [--poly-points M] [--shape-points N]
+///   ftwire record [--out DIR] [--mcap FILE] [--duration S] [--domain N]
+///                 [--trigger markers|wire-state] [--markers V] [--poly-points M] [--shape-points N]
+///
+/// With --mcap (beside or instead of --out), every received message of the same topics also goes
+/// into FILE, an MCAP file in the ROS 2 profile (cdr messages, ros2msg schemas from idl/, zstd
+/// chunks; mcap_topics.hpp), which Foxglove and `ros2 bag` open and `ftwire replay` republishes.
+/// Its chunks reach the kernel at least once a second; at the stop (duration, SIGINT, SIGTERM)
+/// the last chunk and the summary are written, so the file is complete.
 ///
 /// Subscribes to WireState (rt/wire/ft, base wire frame, calibrated when the sensing pipeline
 /// is), the raw wrench (rt/wire/ft_raw, sensor frame), ArmState (both grippers), MarkerSet,
@@ -14,7 +20,7 @@
 ///
 /// Stops after --duration seconds (0: until SIGINT/SIGTERM). Last stdout line:
 ///   {"rows":n,"wire_states":n,"raw_wrenches":n,"arm_states":n,"marker_frames":n,"shapes":n,
-///    "markers_unordered":n,"seconds":x,"out":"DIR"}
+///    "markers_unordered":n,"seconds":x,"out":"DIR"[,"mcap":"FILE","mcap_messages":n]}
 /// Exit 0 when stopped as asked, 1 on a write error (rows before it are kept), 2 on bad input,
 /// 1 with "middleware error" when DDS cannot start.
 #include <geometry_msgs/msg/WrenchStampedPubSubTypes.h>
@@ -29,6 +35,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -39,6 +46,7 @@
 #include <thread>
 
 #include "command_registry.hpp"
+#include "commands/mcap_topics.hpp"
 #include "commands/wire_options.hpp"
 #include "dds_options.hpp"
 #include "ftwire/dataset/csv_writer.hpp"
@@ -63,12 +71,13 @@ void on_stop_signal(int /*sig*/) { g_stop.store(true); }
 /// received message to its callback (on the middleware's threads). Kept apart from what is
 /// done with the messages, so another sink (e.g. an MCAP writer) can use the same tap.
 struct BusTapCallbacks {
-  std::function<void(const msg::WireState&)> wire_state;
-  std::function<void(const geometry_msgs::msg::WrenchStamped&)> raw_wrench;
-  std::function<void(const msg::ArmState&)> arm_state;
-  std::function<void(const msg::MarkerSet&)> markers;
-  std::function<void(const msg::WireShape&)> shape;
-  std::function<void(const msg::WireParams&)> params;
+  using Meta = dds::SampleMeta;
+  std::function<void(const msg::WireState&, const Meta&)> wire_state;
+  std::function<void(const geometry_msgs::msg::WrenchStamped&, const Meta&)> raw_wrench;
+  std::function<void(const msg::ArmState&, const Meta&)> arm_state;
+  std::function<void(const msg::MarkerSet&, const Meta&)> markers;
+  std::function<void(const msg::WireShape&, const Meta&)> shape;
+  std::function<void(const msg::WireParams&, const Meta&)> params;
 };
 
 class BusTap {
@@ -77,17 +86,17 @@ class BusTap {
     using dds::Role;
     namespace t = dds::topics;
     state_ = std::make_unique<dds::Subscriber<msg::WireStatePubSubType>>(
-        p, t::kWireState, Role::kSensorStream, [this](const auto& m, const auto&) { cb_.wire_state(m); });
+        p, t::kWireState, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.wire_state(m, meta); });
     raw_ = std::make_unique<dds::Subscriber<geometry_msgs::msg::WrenchStampedPubSubType>>(
-        p, t::kRawWrench, Role::kSensorStream, [this](const auto& m, const auto&) { cb_.raw_wrench(m); });
+        p, t::kRawWrench, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.raw_wrench(m, meta); });
     arm_ = std::make_unique<dds::Subscriber<msg::ArmStatePubSubType>>(
-        p, t::kArmState, Role::kSensorStream, [this](const auto& m, const auto&) { cb_.arm_state(m); });
+        p, t::kArmState, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.arm_state(m, meta); });
     markers_ = std::make_unique<dds::Subscriber<msg::MarkerSetPubSubType>>(
-        p, t::kMarkers, Role::kSensorStream, [this](const auto& m, const auto&) { cb_.markers(m); });
+        p, t::kMarkers, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.markers(m, meta); });
     shape_ = std::make_unique<dds::Subscriber<msg::WireShapePubSubType>>(
-        p, t::kShape, Role::kSensorStream, [this](const auto& m, const auto&) { cb_.shape(m); });
+        p, t::kShape, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.shape(m, meta); });
     params_ = std::make_unique<dds::Subscriber<msg::WireParamsPubSubType>>(
-        p, t::kParams, Role::kLatched, [this](const auto& m, const auto&) { cb_.params(m); });
+        p, t::kParams, Role::kLatched, [this](const auto& m, const auto& meta) { cb_.params(m, meta); });
   }
   /// Stops every callback (readers deleted) before the sink goes away.
   void close() {
@@ -153,6 +162,7 @@ ordered_json params_json(const msg::WireParams& p) {
 struct Options {
   DdsOptions dds;
   std::string out;
+  std::string mcap;
   double duration_s = 0.0;
   std::string trigger = "markers";
   int markers = 11;
@@ -162,7 +172,8 @@ struct Options {
 
 int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.out.empty()) throw BadInput("--out DIR is required");
+  if (o.out.empty() && o.mcap.empty()) throw BadInput("--out DIR or --mcap FILE is required");
+  const bool csv = !o.out.empty();
   if (!(o.duration_s >= 0.0)) throw BadInput("--duration: must be >= 0 s (0: until Ctrl-C)");
   dataset::Trigger trigger = dataset::Trigger::kMarkers;
   if (o.trigger == "wire-state")
@@ -174,11 +185,21 @@ int run(const Options& o) {
   layout.poly_points = o.poly_points;
   layout.shape_points = o.shape_points;
   if (auto e = layout.validate()) throw BadInput(*e);
-  if (auto e = dataset::prepare_output_dir(o.out)) throw BadInput(*e);
+  if (!o.mcap.empty() && std::filesystem::exists(o.mcap))
+    throw BadInput("--mcap: " + o.mcap + " exists (refused: a recording is never overwritten)");
+  if (csv) {
+    if (auto e = dataset::prepare_output_dir(o.out)) throw BadInput(*e);
+  }
 
   dataset::RowAssembler assembler(layout, trigger);
   dataset::CsvWriter writer;
-  if (auto e = writer.open(o.out + "/samples.csv", layout.header())) throw BadInput(*e);
+  if (csv) {
+    if (auto e = writer.open(o.out + "/samples.csv", layout.header())) throw BadInput(*e);
+  }
+  mcap_topics::McapSink mcap;
+  if (!o.mcap.empty()) {
+    if (auto e = mcap.open(o.mcap)) throw BadInput("--mcap: " + *e);
+  }
 
   std::mutex mutex;  // over assembler, writer, the latest params and the error
   std::optional<msg::WireParams> params;
@@ -214,42 +235,56 @@ int run(const Options& o) {
     }
     return dataset::make_meta(layout, f);
   };
-  if (auto e = dataset::write_meta(o.out, meta_fields(false))) throw BadInput(*e);
+  if (csv) {
+    if (auto e = dataset::write_meta(o.out, meta_fields(false))) throw BadInput(*e);
+  }
 
   auto write_row = [&](const std::optional<std::vector<double>>& row) {
-    if (!row || !write_error.empty()) return;
+    if (!csv || !row || !write_error.empty()) return;
     if (auto e = writer.write(*row)) write_error = *e;
+  };
+  // The MCAP copy of every message (under the lock), CDR as Fast DDS serialises it.
+  namespace t = dds::topics;
+  auto record_mcap = [&]<class PST>(std::string_view topic, const typename PST::type& m, const dds::SampleMeta& meta) {
+    if (!mcap.is_open() || !write_error.empty()) return;
+    if (auto e = mcap.write<PST>(topic, m, meta.receive_stamp_ns, meta.source_stamp_ns)) write_error = *e;
   };
   auto touch = [&] { last_rx_ns.store(dds::now_ns(), std::memory_order_relaxed); };
   BusTapCallbacks cb;
-  cb.wire_state = [&](const msg::WireState& m) {
+  cb.wire_state = [&](const msg::WireState& m, const dds::SampleMeta& meta) {
     touch();
     std::lock_guard lock(mutex);
     last_flags = m.flags();
+    record_mcap.operator()<msg::WireStatePubSubType>(t::kWireState, m, meta);
     write_row(assembler.on_wire_state(to_sample(m)));
   };
-  cb.raw_wrench = [&](const geometry_msgs::msg::WrenchStamped& m) {
+  cb.raw_wrench = [&](const geometry_msgs::msg::WrenchStamped& m, const dds::SampleMeta& meta) {
     touch();
     std::lock_guard lock(mutex);
+    record_mcap.operator()<geometry_msgs::msg::WrenchStampedPubSubType>(t::kRawWrench, m, meta);
     assembler.on_raw_wrench(to_sample(m));
   };
-  cb.arm_state = [&](const msg::ArmState& m) {
+  cb.arm_state = [&](const msg::ArmState& m, const dds::SampleMeta& meta) {
     touch();
     std::lock_guard lock(mutex);
+    record_mcap.operator()<msg::ArmStatePubSubType>(t::kArmState, m, meta);
     assembler.on_arm(to_sample(m));
   };
-  cb.markers = [&](const msg::MarkerSet& m) {
+  cb.markers = [&](const msg::MarkerSet& m, const dds::SampleMeta& meta) {
     touch();
     std::lock_guard lock(mutex);
+    record_mcap.operator()<msg::MarkerSetPubSubType>(t::kMarkers, m, meta);
     write_row(assembler.on_markers(to_sample(m)));
   };
-  cb.shape = [&](const msg::WireShape& m) {
+  cb.shape = [&](const msg::WireShape& m, const dds::SampleMeta& meta) {
     touch();
     std::lock_guard lock(mutex);
+    record_mcap.operator()<msg::WireShapePubSubType>(t::kShape, m, meta);
     assembler.on_shape(to_sample(m));
   };
-  cb.params = [&](const msg::WireParams& m) {
+  cb.params = [&](const msg::WireParams& m, const dds::SampleMeta& meta) {
     std::lock_guard lock(mutex);
+    record_mcap.operator()<msg::WireParamsPubSubType>(t::kParams, m, meta);
     params = m;
   };
 
@@ -259,11 +294,13 @@ int run(const Options& o) {
   auto participant = o.dds.make_participant("ftwire-record");
   BusTap tap(participant, cb);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  std::fprintf(stderr, "ftwire record: recording DDS domain %d into %s (%s)\n", o.dds.domain, o.out.c_str(),
+  const std::string into = csv && !o.mcap.empty() ? o.out + " and " + o.mcap : (csv ? o.out : o.mcap);
+  std::fprintf(stderr, "ftwire record: recording DDS domain %d into %s (%s)\n", o.dds.domain, into.c_str(),
                o.duration_s > 0 ? (std::to_string(o.duration_s) + " s").c_str() : "until Ctrl-C");
   bool warned_silent = false;
   bool params_in_meta = false;
   std::string stopped_by = "signal";
+  auto last_mcap_flush = std::chrono::steady_clock::now();
   while (!g_stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -273,7 +310,12 @@ int run(const Options& o) {
     }
     std::lock_guard lock(mutex);
     if (!write_error.empty()) break;
-    if (params && !params_in_meta) {  // the wire's parameters as soon as they are known
+    // The open MCAP chunk reaches the kernel at least once a second (a kill loses at most that).
+    if (mcap.is_open() && std::chrono::steady_clock::now() - last_mcap_flush > std::chrono::seconds(1)) {
+      last_mcap_flush = std::chrono::steady_clock::now();
+      if (auto e = mcap.flush()) write_error = *e;
+    }
+    if (csv && params && !params_in_meta) {  // the wire's parameters as soon as they are known
       params_in_meta = true;
       if (auto e = dataset::write_meta(o.out, meta_fields(false))) write_error = *e;
     }
@@ -293,10 +335,12 @@ int run(const Options& o) {
   tap.close();  // no callback runs after this
   if (tty) std::fprintf(stderr, "\n");
   writer.close();
+  std::optional<std::string> mcap_error;
+  if (mcap.is_open()) mcap_error = mcap.close();  // last chunk, summary, footer: a complete file
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   source["stopped_by"] = write_error.empty() ? stopped_by : "write error";
   source["seconds"] = seconds;
-  const auto meta_error = dataset::write_meta(o.out, meta_fields(true));
+  const auto meta_error = csv ? dataset::write_meta(o.out, meta_fields(true)) : std::nullopt;
   const auto& c = assembler.counts();
   ordered_json summary = {{"rows", writer.rows()},
                           {"wire_states", c.wire_states},
@@ -307,7 +351,15 @@ int run(const Options& o) {
                           {"markers_unordered", c.markers_unordered},
                           {"seconds", seconds},
                           {"out", o.out}};
+  if (!o.mcap.empty()) {
+    summary["mcap"] = o.mcap;
+    summary["mcap_messages"] = mcap.messages();
+  }
   std::cout << summary.dump() << std::endl;
+  if (mcap_error) {
+    std::cerr << "ftwire record: " << *mcap_error << "\n";
+    return 1;
+  }
   if (!write_error.empty()) {
     std::cerr << "ftwire record: " << write_error << " (" << writer.rows() << " rows kept)\n";
     return 1;
@@ -316,17 +368,21 @@ int run(const Options& o) {
     std::cerr << "ftwire record: " << *meta_error << "\n";
     return 1;
   }
-  std::fprintf(stderr, "ftwire record: %zu rows (%s)\n", writer.rows(), stopped_by.c_str());
+  std::fprintf(stderr, "ftwire record: %zu rows, %llu MCAP messages (%s)\n", writer.rows(),
+               static_cast<unsigned long long>(mcap.messages()), stopped_by.c_str());
   return 0;
 }
 
 std::function<int()> setup_record(CLI::App& app) {
   app.description(
       "Record the bus (wire state raw and processed, arm state, markers, shape) into DIR/samples.csv "
-      "(shared/data layout, readable by estimate and calibrate --from) and DIR/meta.json");
+      "(shared/data layout, readable by estimate and calibrate --from) and DIR/meta.json, and/or every "
+      "message into an MCAP file (--mcap, ROS 2 profile: Foxglove, ros2 bag, ftwire replay)");
   auto o = std::make_shared<Options>();
   o->dds.add_to(app);
   app.add_option("--out", o->out, "output directory (created; refused if it holds samples.csv)");
+  app.add_option("--mcap", o->mcap,
+                 "also (or only) write every message into this MCAP file (ROS 2 profile; refused if it exists)");
   app.add_option("--duration", o->duration_s, "seconds to record (default 0: until Ctrl-C / SIGTERM)");
   app.add_option("--trigger", o->trigger, "one row per marker frame (markers, default) or per wire state");
   app.add_option("--markers", o->markers, "marker columns m0..m<V-1> (default 11)");
