@@ -34,7 +34,8 @@ namespace ftwire::cli::mcap_topics {
 template <class PST>
 std::vector<std::uint8_t> to_cdr(const typename PST::type& m) {
   PST pst;
-  auto* p = const_cast<typename PST::type*>(&m);  // NOLINT(cppcoreguidelines-pro-type-const-cast): serialize does not modify
+  auto* p = const_cast<typename PST::type*>(
+      &m);  // NOLINT(cppcoreguidelines-pro-type-const-cast): serialize does not modify
   eprosima::fastrtps::rtps::SerializedPayload_t payload(pst.getSerializedSizeProvider(p)());
   if (!pst.serialize(p, &payload)) return {};
   return {payload.data, payload.data + payload.length};
@@ -135,7 +136,8 @@ class McapSink {
     if (auto e = writer_.open(path, o)) return e;
     for (const auto& t : recorded_topics()) {
       const auto schema = mcap::project_messages().schema(t.type);
-      if (!schema) return "no ros2msg schema for " + t.type;  // a build defect (idl/ and the PubSubTypes disagree)
+      if (!schema)
+        return "no ros2msg schema for " + t.type;  // a build defect (idl/ and the PubSubTypes disagree)
       const bool latched = t.role == dds::Role::kLatched;
       const auto id = writer_.add_schema(t.type, std::string(mcap::ros2::kSchemaEncoding), *schema);
       channels_[t.dds_topic] = writer_.add_channel(
@@ -146,8 +148,8 @@ class McapSink {
   }
   /// Appends one message (log time: now, receive time; publish time: the writer's source stamp).
   template <class PST>
-  std::optional<std::string> write(std::string_view dds_topic, const typename PST::type& m, std::int64_t log_ns,
-                                   std::int64_t publish_ns) {
+  std::optional<std::string> write(std::string_view dds_topic, const typename PST::type& m,
+                                   std::int64_t log_ns, std::int64_t publish_ns) {
     const auto ch = channels_.at(dds_topic);
     const auto cdr = to_cdr<PST>(m);
     if (cdr.empty()) return "cannot serialise a message of " + std::string(dds_topic);

@@ -86,13 +86,17 @@ class BusTap {
     using dds::Role;
     namespace t = dds::topics;
     state_ = std::make_unique<dds::Subscriber<msg::WireStatePubSubType>>(
-        p, t::kWireState, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.wire_state(m, meta); });
+        p, t::kWireState, Role::kSensorStream,
+        [this](const auto& m, const auto& meta) { cb_.wire_state(m, meta); });
     raw_ = std::make_unique<dds::Subscriber<geometry_msgs::msg::WrenchStampedPubSubType>>(
-        p, t::kRawWrench, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.raw_wrench(m, meta); });
+        p, t::kRawWrench, Role::kSensorStream,
+        [this](const auto& m, const auto& meta) { cb_.raw_wrench(m, meta); });
     arm_ = std::make_unique<dds::Subscriber<msg::ArmStatePubSubType>>(
-        p, t::kArmState, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.arm_state(m, meta); });
+        p, t::kArmState, Role::kSensorStream,
+        [this](const auto& m, const auto& meta) { cb_.arm_state(m, meta); });
     markers_ = std::make_unique<dds::Subscriber<msg::MarkerSetPubSubType>>(
-        p, t::kMarkers, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.markers(m, meta); });
+        p, t::kMarkers, Role::kSensorStream,
+        [this](const auto& m, const auto& meta) { cb_.markers(m, meta); });
     shape_ = std::make_unique<dds::Subscriber<msg::WireShapePubSubType>>(
         p, t::kShape, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.shape(m, meta); });
     params_ = std::make_unique<dds::Subscriber<msg::WireParamsPubSubType>>(
@@ -245,7 +249,8 @@ int run(const Options& o) {
   };
   // The MCAP copy of every message (under the lock), CDR as Fast DDS serialises it.
   namespace t = dds::topics;
-  auto record_mcap = [&]<class PST>(std::string_view topic, const typename PST::type& m, const dds::SampleMeta& meta) {
+  auto record_mcap = [&]<class PST>(std::string_view topic, const typename PST::type& m,
+                                    const dds::SampleMeta& meta) {
     if (!mcap.is_open() || !write_error.empty()) return;
     if (auto e = mcap.write<PST>(topic, m, meta.receive_stamp_ns, meta.source_stamp_ns)) write_error = *e;
   };
@@ -381,8 +386,9 @@ std::function<int()> setup_record(CLI::App& app) {
   auto o = std::make_shared<Options>();
   o->dds.add_to(app);
   app.add_option("--out", o->out, "output directory (created; refused if it holds samples.csv)");
-  app.add_option("--mcap", o->mcap,
-                 "also (or only) write every message into this MCAP file (ROS 2 profile; refused if it exists)");
+  app.add_option(
+      "--mcap", o->mcap,
+      "also (or only) write every message into this MCAP file (ROS 2 profile; refused if it exists)");
   app.add_option("--duration", o->duration_s, "seconds to record (default 0: until Ctrl-C / SIGTERM)");
   app.add_option("--trigger", o->trigger, "one row per marker frame (markers, default) or per wire state");
   app.add_option("--markers", o->markers, "marker columns m0..m<V-1> (default 11)");

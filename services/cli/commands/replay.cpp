@@ -69,8 +69,10 @@ int run(const Options& o) {
     const auto* topic = mcap_topics::find_topic(dds_name);
     if (!wanted.empty() && wanted.count(dds_name) == 0) continue;
     if (topic == nullptr) {
-      if (!wanted.empty()) throw BadInput("--topic " + text::one_line(ch.topic) + ": not a topic ftwire replays");
-      std::cerr << "ftwire replay: skipping channel " << text::one_line(ch.topic) << " (not an ftwire topic)\n";
+      if (!wanted.empty())
+        throw BadInput("--topic " + text::one_line(ch.topic) + ": not a topic ftwire replays");
+      std::cerr << "ftwire replay: skipping channel " << text::one_line(ch.topic)
+                << " (not an ftwire topic)\n";
       continue;
     }
     const auto s = rec->schemas.find(ch.schema_id);
@@ -82,7 +84,8 @@ int run(const Options& o) {
     chosen[id] = topic;
   }
   for (const auto& w : wanted)
-    if (in_file.count(w) == 0) throw BadInput("--topic " + text::one_line(w) + ": not in " + text::one_line(o.file));
+    if (in_file.count(w) == 0)
+      throw BadInput("--topic " + text::one_line(w) + ": not in " + text::one_line(o.file));
   if (chosen.empty()) throw BadInput(text::one_line(o.file) + ": no channel to replay");
 
   std::vector<const mcap::Message*> order;
@@ -126,8 +129,8 @@ int run(const Options& o) {
   std::uint64_t sent = 0, failed = 0;
   for (const auto* m : order) {
     if (g_stop.load()) break;
-    const auto due = start + std::chrono::nanoseconds(static_cast<std::int64_t>(
-                                 static_cast<double>(m->log_time - t0) / o.rate));
+    const auto due = start + std::chrono::nanoseconds(
+                                 static_cast<std::int64_t>(static_cast<double>(m->log_time - t0) / o.rate));
     std::this_thread::sleep_until(due);
     if (pubs.at(m->channel_id)->publish(m->data)) {
       ++published[names.at(m->channel_id)];

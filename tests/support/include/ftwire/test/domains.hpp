@@ -40,5 +40,9 @@ inline constexpr int kViewClients = 166;   ///< tests/integration/view bad and s
 inline constexpr int kViewPage = 167;      ///< tests/integration/view web page in Chromium
 inline constexpr int kSoak = 170;          ///< tests/soak (sensing → shape at 1 kHz, RSS and latency)
 inline constexpr int kE2eFaults = 175;     ///< tests/e2e experiment faults (kill every service)
+inline constexpr int kMcapRecord =
+    180;  ///< tests/integration/mcap ftwire record --mcap (sim → sensing → shape)
+inline constexpr int kMcapReplay = 181;  ///< tests/integration/mcap ftwire replay → ftwire-shape
+inline constexpr int kMcapCli = 182;     ///< tests/integration/mcap bad input, SIGTERM with no peers
 
 }  // namespace ftwire::test::domain
