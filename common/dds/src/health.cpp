@@ -55,7 +55,7 @@ void HealthPublisher::publish_now() {
   h.peers(static_cast<uint32_t>(peers.size()));
   std::string stalled;
   for (const auto& p : peers) {
-    if (p.authenticated || p.age_s < kHandshakeStallS) continue;
+    if (p.authenticated || p.refused || p.age_s < kHandshakeStallS) continue;
     h.peers_unauthenticated().push_back(p.name);
     if (stalled.empty()) {
       char age[32];

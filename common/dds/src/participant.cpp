@@ -270,6 +270,7 @@ class Participant::DiscoveryListener : public fd::DomainParticipantListener {
         name = r.name;
       } else if (auto it = peers_.find(prefix); it != peers_.end()) {
         name = it->second.name;
+        it->second.refused = true;
       }
     }
     owner_->report_discovery("participant " + (name.empty() ? std::string() : "'" + name + "' ") + "(" +
@@ -290,9 +291,9 @@ class Participant::DiscoveryListener : public fd::DomainParticipantListener {
       std::lock_guard lock(mutex_);
       for (const auto& [prefix, r] : peers_) {
         if (r.order == 0) continue;  // authenticated but not (yet) reported as discovered
-        ordered.emplace_back(
-            r.order,
-            Peer{r.name, prefix, std::chrono::duration<double>(now - r.since).count(), r.authenticated});
+        ordered.emplace_back(r.order,
+                             Peer{r.name, prefix, std::chrono::duration<double>(now - r.since).count(),
+                                  r.authenticated, r.refused});
       }
     }
     std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -307,6 +308,7 @@ class Participant::DiscoveryListener : public fd::DomainParticipantListener {
     std::string name;
     std::chrono::steady_clock::time_point since;
     bool authenticated = false;
+    bool refused = false;
     std::uint64_t order = 0;  ///< discovery order; 0 until discovered
   };
   static std::string to_string(const rtps::GuidPrefix_t& p) {

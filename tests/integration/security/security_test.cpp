@@ -14,6 +14,7 @@
 /// for the operator, so the negative results cannot come from a dead system.
 #include <gtest/gtest.h>
 #include <wire_msgs/msg/ArmStatePubSubTypes.h>
+#include <wire_msgs/msg/HealthPubSubTypes.h>
 #include <wire_msgs/msg/TaskStatusPubSubTypes.h>
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
 
@@ -182,6 +183,44 @@ TEST_F(Secured, ValidIdentityDiscoversAndReceives) {
   EXPECT_GE(as_int(kv, "authorized"), 3) << "sim, sensing and arm must authenticate the observer";
   EXPECT_GT(as_int(kv, "writers"), 0);
   EXPECT_GT(as_int(kv, "ft"), 10) << "rt/wire/ft at 100 Hz for 8 s";
+}
+
+/// Discovery's view under security: the operator's Participant::peers() lists every service as
+/// authenticated, and every service's Health counts the others and the operator as peers with
+/// none left unauthenticated (what `ftwire demo --secure` waits for before it starts).
+TEST_F(Secured, PeersAuthenticatedInDiscoveryAndHealth) {
+  dds::Subscriber<wire_msgs::msg::HealthPubSubType> health(*operator_, dds::topics::kHealth,
+                                                           dds::Role::kHealth);
+  std::map<std::string, wire_msgs::msg::Health> last;
+  const auto end = std::chrono::steady_clock::now() + 15s;
+  const auto complete = [&] {
+    for (const auto& name : kServices) {
+      const auto it = last.find(name);
+      if (it == last.end() || it->second.peers() < kServices.size() ||
+          !it->second.peers_unauthenticated().empty())
+        return false;
+    }
+    return true;
+  };
+  while (!complete() && std::chrono::steady_clock::now() < end) {
+    for (auto& h : health.take_all()) last[h.service()] = h;
+    std::this_thread::sleep_for(100ms);
+  }
+  for (const auto& name : kServices) {
+    ASSERT_TRUE(last.count(name) == 1) << "no Health from " << name;
+    EXPECT_GE(last[name].peers(), kServices.size()) << name << ": the other services and the operator";
+    EXPECT_TRUE(last[name].peers_unauthenticated().empty())
+        << name << " reports a stalled handshake with " << last[name].peers_unauthenticated().front();
+  }
+  std::map<std::string, bool> seen;
+  for (const auto& p : (*operator_)->peers()) {
+    if (std::find(kServices.begin(), kServices.end(), p.name) == kServices.end()) continue;
+    EXPECT_TRUE(p.authenticated) << p.name << " discovered " << p.age_s << " s ago, not authenticated";
+    EXPECT_FALSE(p.refused) << p.name;
+    EXPECT_EQ(p.guid_prefix.size(), 35u) << "12 bytes as Fast DDS prints them: " << p.guid_prefix;
+    seen[p.name] = true;
+  }
+  EXPECT_EQ(seen.size(), kServices.size()) << "the operator must discover every service";
 }
 
 /// (a) No credentials at all.

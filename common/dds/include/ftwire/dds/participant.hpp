@@ -52,6 +52,8 @@ struct Peer {
   double age_s = 0.0;       ///< s since it was discovered
   /// DDS Security's handshake with it completed (always true without security).
   bool authenticated = true;
+  /// DDS Security refused it (e.g. an identity from another CA): a stranger, not a stall.
+  bool refused = false;
 };
 
 class Participant {
