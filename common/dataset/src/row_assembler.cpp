@@ -35,7 +35,7 @@ RowAssembler::RowAssembler(Layout layout, Trigger trigger, estimation::MarkerOrd
 std::optional<std::vector<double>> RowAssembler::on_wire_state(const WireStateSample& s) {
   ++counts_.wire_states;
   state_ = s;
-  if (trigger_ != Trigger::kWireState) return std::nullopt;
+  if (trigger_ != Trigger::kWireState || !admit(s.stamp_ns)) return std::nullopt;
   return make_row(s.stamp_ns);
 }
 
@@ -58,8 +58,32 @@ void RowAssembler::on_shape(const ShapeSample& s) {
 std::optional<std::vector<double>> RowAssembler::on_markers(const MarkerSample& s) {
   ++counts_.marker_frames;
   markers_ = s;
-  if (trigger_ != Trigger::kMarkers) return std::nullopt;
+  if (trigger_ != Trigger::kMarkers || !admit(s.stamp_ns)) return std::nullopt;
   return make_row(s.stamp_ns);
+}
+
+unsigned RowAssembler::received() const {
+  unsigned r = 0;
+  if (state_) r |= kStreamWireState;
+  if (raw_) r |= kStreamRawWrench;
+  if (arm_) r |= kStreamArm;
+  if (markers_) r |= kStreamMarkers;
+  if (shape_) r |= kStreamShape;
+  return r;
+}
+
+bool RowAssembler::admit(std::int64_t stamp_ns) {
+  if (!first_trigger_ns_) first_trigger_ns_ = stamp_ns;
+  const bool waited_enough = gate_.max_wait_ns > 0 && stamp_ns - *first_trigger_ns_ > gate_.max_wait_ns;
+  if ((gate_.required & ~received()) != 0 && !waited_enough) {
+    ++counts_.skipped_waiting;
+    return false;
+  }
+  if (gate_.max_state_age_ns > 0 && state_ && stamp_ns - state_->stamp_ns > gate_.max_state_age_ns) {
+    ++counts_.skipped_stale_state;
+    return false;
+  }
+  return true;
 }
 
 int RowAssembler::fill_markers(const MarkerSample& s, std::vector<double>& row) {

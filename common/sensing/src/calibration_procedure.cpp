@@ -1,6 +1,7 @@
 #include "ftwire/sensing/calibration_procedure.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -95,6 +96,7 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
   }
   if (mcol.empty()) return "calibration csv '" + path + "': no marker columns m0_x, m0_y, m0_z ...";
   const auto sample_col = col.find("sample");
+  const auto flags_col = col.find("state_flags");
   std::vector<CalibrationRecord> records;
   std::size_t lineno = 1;
   auto number = [&](const std::vector<std::string>& cells, std::size_t c,
@@ -136,6 +138,16 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
       double idx = 0;
       if (auto e = number(cells, sample_col->second, idx)) return e;
       rec.index = static_cast<std::int64_t>(idx);
+    }
+    if (flags_col != col.end()) {
+      double fl = 0;
+      if (auto e = number(cells, flags_col->second, fl)) return e;
+      if (std::isfinite(fl)) {
+        if (fl < 0 || fl > 4294967295.0 || std::floor(fl) != fl)
+          return "calibration csv '" + path + "' line " + std::to_string(lineno) +
+                 ": column 'state_flags' is not a 32-bit flag word ('" + cells[flags_col->second] + "')";
+        rec.state_flags = static_cast<std::uint32_t>(fl);
+      }
     }
     records.push_back(std::move(rec));
   }

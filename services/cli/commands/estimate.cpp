@@ -20,6 +20,11 @@
 /// CSV row per sample: sample, ok, error_mm, the calibrated a (a_tau_x..a_f_z), and the estimated points
 /// (e0_x..e<M−1>_z, m, base wire frame; nan when the sample failed).
 ///
+/// A sample fails (counted, named with its reason) when its wrench is not finite, when the
+/// recording's `state_flags` column marks its wire state invalid (estimation/wire_state_flags.hpp:
+/// spike, stale, saturated…; advisory flags such as uncalibrated do not count), when the backend
+/// finds no shape or when it has no finite marker (occluded markers are left out of the RMS).
+///
 /// Output: a human summary on stderr, a line on stderr per failed sample ("sample <i>: why"),
 /// and as the last stdout line exactly
 ///   {"samples":n,"failed":k,"median_mm":x,"mean_mm":x,"p90_mm":x,"max_mm":x,"seconds":x}
@@ -45,6 +50,7 @@
 #include "ftwire/estimation/polyline_distance.hpp"
 #include "ftwire/estimation/sample_ranges.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
+#include "ftwire/estimation/wire_state_flags.hpp"
 #ifdef FTWIRE_HAVE_LEARNING
 #include "ftwire/learning/learned_backend.hpp"
 #include "ftwire/learning/training_data.hpp"
@@ -199,6 +205,10 @@ int run(const Options& o) {
     estimation::MarkerError me;
     if (!rec.raw.allFinite()) {
       why = "recorded wrench is not finite";
+    } else if (!estimation::wire_flags::is_valid(rec.state_flags)) {
+      // A recording's state_flags: the sensing pipeline said this wrench is unfit (spike, stale…).
+      why =
+          "recorded wire state flagged invalid (" + estimation::wire_flags::to_string(rec.state_flags) + ")";
     } else if (!a.allFinite()) {
       why = "calibrated wrench is not finite";
     } else {

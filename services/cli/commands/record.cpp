@@ -13,14 +13,19 @@
 /// Subscribes to WireState (rt/wire/ft, base wire frame, calibrated when the sensing pipeline
 /// is), the raw wrench (rt/wire/ft_raw, sensor frame), ArmState (both grippers), MarkerSet,
 /// WireShape and the latched WireParams; one row of DIR/samples.csv per marker frame (or per
-/// wire state) with the latest of every other stream (columns: dataset/row_layout.hpp). Rows are
+/// wire state) with the latest of every other stream (columns: dataset/row_layout.hpp). No row
+/// it cannot fill: the first waits for a sample of every stream that has a writer on the bus (at
+/// most 2 s), and none is made while the latest wire state is older than 0.5 s at the trigger
+/// (ftwire-sensing dead: rows stop until it is back); those triggers are counted (summary
+/// skipped_waiting / skipped_stale, meta.json "skipped"). Rows are
 /// handed to the kernel as they come (dataset/csv_writer.hpp), so Ctrl-C, SIGTERM or a dead peer
 /// lose nothing already received. DIR/meta.json (frames, units, source, wire parameters, ftwire
 /// version) is written at the start and rewritten with the counts at the end.
 ///
 /// Stops after --duration seconds (0: until SIGINT/SIGTERM). Last stdout line:
 ///   {"rows":n,"wire_states":n,"raw_wrenches":n,"arm_states":n,"marker_frames":n,"shapes":n,
-///    "markers_unordered":n,"seconds":x,"out":"DIR"[,"mcap":"FILE","mcap_messages":n]}
+///    "markers_unordered":n,"skipped_waiting":n,"skipped_stale":n,"seconds":x,"out":"DIR"
+///    [,"mcap":"FILE","mcap_messages":n]}
 /// Exit 0 when stopped as asked, 1 on a write error (rows before it are kept), 2 on bad input,
 /// 1 with "middleware error" when DDS cannot start.
 #include <geometry_msgs/msg/WrenchStampedPubSubTypes.h>
@@ -101,6 +106,16 @@ class BusTap {
         p, t::kShape, Role::kSensorStream, [this](const auto& m, const auto& meta) { cb_.shape(m, meta); });
     params_ = std::make_unique<dds::Subscriber<msg::WireParamsPubSubType>>(
         p, t::kParams, Role::kLatched, [this](const auto& m, const auto& meta) { cb_.params(m, meta); });
+  }
+  /// dataset::Stream bits of the row streams with at least one matched writer on the bus.
+  [[nodiscard]] unsigned matched_streams() const {
+    unsigned m = 0;
+    if (state_ && state_->matched() > 0) m |= dataset::kStreamWireState;
+    if (raw_ && raw_->matched() > 0) m |= dataset::kStreamRawWrench;
+    if (arm_ && arm_->matched() > 0) m |= dataset::kStreamArm;
+    if (markers_ && markers_->matched() > 0) m |= dataset::kStreamMarkers;
+    if (shape_ && shape_->matched() > 0) m |= dataset::kStreamShape;
+    return m;
   }
   /// Stops every callback (readers deleted) before the sink goes away.
   void close() {
@@ -236,6 +251,8 @@ int run(const Options& o) {
       f["markers_unordered"] = c.markers_unordered;
       f["markers_truncated"] = c.markers_truncated;
       f["shape_size_mismatch"] = c.shape_size_mismatch;
+      f["skipped"] = {{"waiting_for_streams", c.skipped_waiting},
+                      {"stale_wire_state", c.skipped_stale_state}};
     }
     return dataset::make_meta(layout, f);
   };
@@ -246,6 +263,28 @@ int run(const Options& o) {
   auto write_row = [&](const std::optional<std::vector<double>>& row) {
     if (!csv || !row || !write_error.empty()) return;
     if (auto e = writer.write(*row)) write_error = *e;
+  };
+  // No row the recorder cannot fill (dataset::RowGate): a row waits for the first sample of
+  // every stream that has a writer on the bus (at most kMaxWait after the first trigger), and
+  // none is made while the latest wire state is older than kMaxStateAge at the trigger
+  // (ftwire-sensing dead or stalled: the wrench would not belong to the markers). Which streams
+  // have writers is read by the main loop (never under `mutex`: asking a reader for its match
+  // status inside another reader's callback could deadlock with the middleware's own locks) and
+  // known once all five matched or kSettle after the tap was made (discovery); until then
+  // triggers wait.
+  constexpr std::int64_t kMaxWait = 2'000'000'000LL;
+  constexpr std::int64_t kMaxStateAge = 500'000'000LL;
+  constexpr auto kSettle = std::chrono::milliseconds(500);
+  constexpr unsigned kAllStreams = dataset::kStreamWireState | dataset::kStreamRawWrench |
+                                   dataset::kStreamArm | dataset::kStreamMarkers | dataset::kStreamShape;
+  constexpr unsigned kUnknown = ~0u;
+  std::atomic<unsigned> streams_on_bus{kUnknown};
+  auto update_gate = [&] {
+    dataset::RowGate g;
+    g.max_wait_ns = kMaxWait;
+    g.max_state_age_ns = kMaxStateAge;
+    g.required = streams_on_bus.load() | dataset::kStreamWireState;
+    assembler.set_gate(g);
   };
   // The MCAP copy of every message (under the lock), CDR as Fast DDS serialises it.
   namespace t = dds::topics;
@@ -261,6 +300,7 @@ int run(const Options& o) {
     std::lock_guard lock(mutex);
     last_flags = m.flags();
     record_mcap.operator()<msg::WireStatePubSubType>(t::kWireState, m, meta);
+    if (trigger == dataset::Trigger::kWireState) update_gate();
     write_row(assembler.on_wire_state(to_sample(m)));
   };
   cb.raw_wrench = [&](const geometry_msgs::msg::WrenchStamped& m, const dds::SampleMeta& meta) {
@@ -279,6 +319,7 @@ int run(const Options& o) {
     touch();
     std::lock_guard lock(mutex);
     record_mcap.operator()<msg::MarkerSetPubSubType>(t::kMarkers, m, meta);
+    if (trigger == dataset::Trigger::kMarkers) update_gate();
     write_row(assembler.on_markers(to_sample(m)));
   };
   cb.shape = [&](const msg::WireShape& m, const dds::SampleMeta& meta) {
@@ -298,6 +339,7 @@ int run(const Options& o) {
   std::signal(SIGTERM, on_stop_signal);
   auto participant = o.dds.make_participant("ftwire-record");
   BusTap tap(participant, cb);
+  const auto tap_made = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const std::string into = csv && !o.mcap.empty() ? o.out + " and " + o.mcap : (csv ? o.out : o.mcap);
   std::fprintf(stderr, "ftwire record: recording DDS domain %d into %s (%s)\n", o.dds.domain, into.c_str(),
@@ -313,6 +355,10 @@ int run(const Options& o) {
       stopped_by = "duration";
       break;
     }
+    const unsigned matched = tap.matched_streams();
+    if (streams_on_bus.load() != kUnknown || matched == kAllStreams ||
+        std::chrono::steady_clock::now() - tap_made >= kSettle)
+      streams_on_bus.store(matched);
     std::lock_guard lock(mutex);
     if (!write_error.empty()) break;
     // The open MCAP chunk reaches the kernel at least once a second (a kill loses at most that).
@@ -354,6 +400,8 @@ int run(const Options& o) {
                           {"marker_frames", c.marker_frames},
                           {"shapes", c.shapes},
                           {"markers_unordered", c.markers_unordered},
+                          {"skipped_waiting", c.skipped_waiting},
+                          {"skipped_stale", c.skipped_stale_state},
                           {"seconds", seconds},
                           {"out", o.out}};
   if (!o.mcap.empty()) {

@@ -2,9 +2,10 @@ if(NOT TARGET ftwire-sim OR NOT TARGET ftwire-sensing OR NOT TARGET ftwire-shape
   return()
 endif()
 # `ftwire record` over real DDS between real processes: ftwire-sim → ftwire-sensing → ftwire-shape,
-# the recorder and this test's own subscribers; SIGINT, a dead peer, and `ftwire estimate` on the file.
+# the recorder and this test's own subscribers (and the sim's truth); a dead ftwire-sensing, SIGINT,
+# `ftwire estimate` on the file, torn rows.
 ftwire_add_gtest(record_test SOURCES record_test.cpp
-  DEPS ftwire::dds ftwire::sensing ftwire_test_support nlohmann_json::nlohmann_json
+  DEPS ftwire::dds ftwire::sensing ftwire::dataset ftwire_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 120)
 target_include_directories(record_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sensing)
 add_dependencies(record_test ftwire-sim ftwire-sensing ftwire-shape ftwire)

@@ -226,6 +226,57 @@ TEST(RowAssembler, WireStateTriggerGivesOneRowPerState) {
   }
 }
 
+/// The recorder's gate: no row before every required stream has a sample (at most max_wait
+/// after the first trigger), none while the wire state is older than max_state_age; counted,
+/// never numbered.
+TEST(RowAssembler, TheGateKeepsRowsThatCannotBeFilledOut) {
+  Layout l;
+  l.shape_points = 0;
+  RowAssembler as(l);
+  RowGate g;
+  g.required = kStreamWireState | kStreamArm;
+  g.max_wait_ns = 1'000'000'000LL;
+  g.max_state_age_ns = 500'000'000LL;
+  as.set_gate(g);
+  MarkerSample m;
+  m.ordered = true;
+  m.points = {Vec3(0.01, 0, 0)};
+  auto frame = [&](std::int64_t ns) {
+    m.stamp_ns = ns;
+    return as.on_markers(m);
+  };
+  EXPECT_FALSE(frame(0));  // nothing yet
+  (void)as.on_wire_state({5'000'000LL, Vec6::Constant(1), 16u, 1u});
+  EXPECT_FALSE(frame(10'000'000LL));  // no arm state yet
+  EXPECT_EQ(as.counts().skipped_waiting, 2u);
+  as.on_arm(ArmSample{});
+  auto r = frame(20'000'000LL);
+  ASSERT_TRUE(r);
+  EXPECT_EQ((*r)[Layout::kSample], 0.0);  // the first row is row 0
+  EXPECT_EQ((*r)[Layout::kWrench], 1.0);
+  EXPECT_EQ(as.received(), kStreamWireState | kStreamArm | kStreamMarkers);
+  // The wire state goes silent: rows stop once it is older than 0.5 s, and come back with it.
+  EXPECT_TRUE(frame(505'000'000LL));
+  EXPECT_FALSE(frame(506'000'000LL));
+  EXPECT_EQ(as.counts().skipped_stale_state, 1u);
+  (void)as.on_wire_state({600'000'000LL, Vec6::Constant(2), 16u, 2u});
+  r = frame(610'000'000LL);
+  ASSERT_TRUE(r);
+  EXPECT_EQ((*r)[Layout::kSample], 2.0);
+  // A required stream that never comes: rows after max_wait, its columns NaN.
+  RowAssembler late(l);
+  g.required = kStreamWireState | kStreamShape;
+  late.set_gate(g);
+  (void)late.on_wire_state({0, Vec6::Constant(1), 16u, 1u});
+  EXPECT_FALSE(late.on_markers(m));  // first trigger at 610 ms
+  (void)late.on_wire_state({1'600'000'000LL, Vec6::Constant(3), 16u, 2u});
+  m.stamp_ns = 1'611'000'000LL;
+  r = late.on_markers(m);
+  ASSERT_TRUE(r);
+  EXPECT_TRUE(std::isnan((*r)[l.shape_offset()]));
+  EXPECT_EQ(late.counts().skipped_waiting, 1u);
+}
+
 /// The file written by CsvWriter, read back by the project's reader: exact values (shortest
 /// round-trip decimal), marker count, sample index; NaN markers read as missing.
 TEST(CsvWriter, RowsReadBackExactlyByTheRecordingReader) {

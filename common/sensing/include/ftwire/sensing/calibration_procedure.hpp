@@ -18,6 +18,9 @@ struct CalibrationRecord {
   std::int64_t index = 0;     ///< sample index / time in the recording
   Vec6 raw = Vec6::Zero();    ///< sensor wrench in the WIRE frame (pipeline without calibration), N·m, N
   std::vector<Vec3> markers;  ///< marker positions in the base gripper's wire frame, m (NaN = missing)
+  /// WireState flags of the wrench (a recording's `state_flags` column; 0 when the file has none
+  /// or the cell is nan). Bits as WireState_Constants (estimation/wire_state_flags.hpp).
+  std::uint32_t state_flags = 0;
 };
 
 /// Result of fitting the model's shape to one marker set.
@@ -50,9 +53,9 @@ PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& re
 
 /// Reads a recording in the CSV layout of shared/data/*/samples.csv: a header row with
 /// `tau_x,tau_y,tau_z,f_x,f_y,f_z` and `m<k>_x,m<k>_y,m<k>_z` columns (other columns ignored,
-/// optional `sample` column used as index). Every row must have the header's column count and
-/// end with a line end (a torn row, e.g. the last one of a recorder killed while writing it, is
-/// refused). Returns a one-line error (file, line, column).
+/// optional `sample` column used as index, optional `state_flags` into state_flags). Every row must have the
+/// header's column count and end with a line end (a torn row, e.g. the last one of a recorder killed while
+/// writing it, is refused). Returns a one-line error (file, line, column).
 std::optional<std::string> read_calibration_csv(const std::string& path, std::vector<CalibrationRecord>& out);
 
 }  // namespace ftwire::sensing
