@@ -274,7 +274,7 @@ int run(const Options& o) {
   // triggers wait.
   constexpr std::int64_t kMaxWait = 2'000'000'000LL;
   constexpr std::int64_t kMaxStateAge = 500'000'000LL;
-  constexpr auto kSettle = std::chrono::milliseconds(500);
+  constexpr auto kSettle = std::chrono::milliseconds(1000);
   constexpr unsigned kAllStreams = dataset::kStreamWireState | dataset::kStreamRawWrench |
                                    dataset::kStreamArm | dataset::kStreamMarkers | dataset::kStreamShape;
   constexpr unsigned kUnknown = ~0u;

@@ -199,17 +199,22 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   // whose wrench is older than 0.5 s (the recorder's gate) after it: rows stop with sensing.
   const double t0 = t.at(0, "t_s");
   std::size_t rows_until_kill = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (t.at(i, "t_s") <= killed_ns * 1e-9 - 0.2) ++rows_until_kill;
-  const double span = killed_ns * 1e-9 - 0.2 - t0;
-  const double rate = static_cast<double>(rows_until_kill) / span;
-  std::printf("[ record ] %zu rows, %zu before the kill, %.2f rows/s over %.2f s; skipped: %s\n", n, n_before,
+  double t_last_before = t0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t.at(i, "t_s") > killed_ns * 1e-9 - 0.2) continue;
+    ++rows_until_kill;
+    t_last_before = std::max(t_last_before, t.at(i, "t_s"));
+  }
+  const double span = t_last_before - t0;
+  ASSERT_GT(span, 2.5) << "rows from 3 s before the kill";
+  const double rate = static_cast<double>(rows_until_kill - 1) / span;
+  std::printf("[ record ] %zu rows, %zu before the kill, %.2f rows/s over %.2f s; summary %s\n", n, n_before,
               rate, span, summary.dump().c_str());
-  EXPECT_GT(rate, 95.0);  // mocap 100 Hz; best-effort streams may lose a few
-  EXPECT_LT(rate, 100.5);
+  EXPECT_GT(rate, 95.0);      // mocap 100 Hz; best-effort streams may lose a few
+  EXPECT_LT(rate, 100.01);    // one row per frame, none twice
   std::size_t published = 0;  // frames this test got in the same span
   for (const auto& [stamp, m] : frames)
-    if (stamp >= static_cast<std::int64_t>(t0 * 1e9) - 1000 && stamp * 1e-9 <= killed_ns * 1e-9 - 0.2)
+    if (stamp >= static_cast<std::int64_t>(t0 * 1e9) - 1000 && stamp * 1e-9 <= t_last_before + 1e-6)
       ++published;
   EXPECT_GE(rows_until_kill, published * 97 / 100) << published << " frames seen by the test";
   EXPECT_LE(t.at(n - 1, "t_s"), killed_ns * 1e-9 + 0.6) << "rows with a stale wrench after the kill";

@@ -318,6 +318,7 @@ TEST(CsvWriter, RowsReadBackExactlyByTheRecordingReader) {
     EXPECT_EQ(recs[i].markers[0], c.markers[0]);
     EXPECT_EQ(recs[i].markers[3], c.markers[3]);
     EXPECT_EQ(recs[i].markers[10].allFinite(), i % 4 != 1) << i;
+    EXPECT_EQ(recs[i].state_flags, 16u) << i;  // the state_flags column
   }
   // Never overwritten: neither by the writer nor through the output directory check.
   CsvWriter again;
