@@ -26,5 +26,6 @@ if(NOT status EQUAL 0 OR missing)
   message(FATAL_ERROR "fastddsgen failed on ${IDL} (exit ${status}; missing: ${missing}):\n${output}")
 endif()
 foreach(f ${files})
-  file(COPY_FILE ${SCRATCH}/gen/${f} ${OUT}/${f})
+  # Unchanged files keep their time stamps: an IDL comment edit recompiles nothing.
+  file(COPY_FILE ${SCRATCH}/gen/${f} ${OUT}/${f} ONLY_IF_DIFFERENT)
 endforeach()

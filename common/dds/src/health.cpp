@@ -55,9 +55,9 @@ void HealthPublisher::publish_now() {
   h.peers(static_cast<uint32_t>(peers.size()));
   std::string stalled;
   for (const auto& p : peers) {
-    if (p.authenticated || p.refused || p.age_s < kHandshakeStallS) continue;
+    if (p.authenticated || p.refused) continue;
     h.peers_unauthenticated().push_back(p.name);
-    if (stalled.empty()) {
+    if (stalled.empty() && p.age_s >= kHandshakeStallS) {
       char age[32];
       std::snprintf(age, sizeof age, "%.1f", p.age_s);
       stalled = "DDS Security handshake with '" + p.name + "' not complete " + age + " s after its discovery";

@@ -11,6 +11,7 @@
 
 #include "ftwire/bridge/scene.hpp"
 #include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/health.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
@@ -225,17 +226,21 @@ void System::wait_healthy(bool sensor_check, std::chrono::seconds timeout) {
 }
 
 void System::wait_authenticated(std::chrono::seconds timeout) {
-  const auto t0 = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   auto end = t0 + timeout;
   const auto place = [&](const std::string& n) { return std::find(services_.begin(), services_.end(), n); };
   std::map<std::string, wire_msgs::msg::Health> last;
+  std::map<std::pair<std::string, std::string>, Clock::time_point> pending;  // (reporter, peer) → first seen
   int restarts = 0;
   while (true) {
     check();
     for (auto& h : health_->take_all()) last[h.service()] = std::move(h);
+    const auto now = Clock::now();
     bool complete = true;
     std::string reporter;
     std::string peer;
+    std::map<std::pair<std::string, std::string>, Clock::time_point> still;
     for (const auto& name : services_) {
       const auto it = last.find(name);
       // Each service sees the others and this process (more is fine: an operator's CLI).
@@ -245,12 +250,17 @@ void System::wait_authenticated(std::chrono::seconds timeout) {
       }
       if (it == last.end()) continue;
       for (const auto& p : it->second.peers_unauthenticated()) {
-        if (place(p) != services_.end() || p == client_) {
+        if (place(p) == services_.end() && p != client_) continue;  // not ours: a stranger's business
+        const auto key = std::make_pair(name, p);
+        const auto seen = pending.count(key) == 1 ? pending[key] : now;
+        still[key] = seen;
+        if (std::chrono::duration<double>(now - seen).count() >= dds::kHandshakeStallS) {
           reporter = name;
           peer = p;
         }
       }
     }
+    pending = std::move(still);
     if (complete) break;
     if (!peer.empty()) {
       if (restarts == 3)
@@ -261,9 +271,10 @@ void System::wait_authenticated(std::chrono::seconds timeout) {
       restart_child(victim);
       ++restarts;
       last.clear();  // reports from before the restart name the old participant
-      end = std::chrono::steady_clock::now() + timeout;
+      pending.clear();
+      end = Clock::now() + timeout;
     }
-    if (std::chrono::steady_clock::now() > end) {
+    if (Clock::now() > end) {
       throw Abort("DDS Security: services not all authenticated with each other within " +
                   std::to_string(timeout.count()) + " s");
     }
@@ -272,7 +283,7 @@ void System::wait_authenticated(std::chrono::seconds timeout) {
   char line[128];
   std::snprintf(line, sizeof line,
                 "DDS Security: every service authenticated every other (%.1f s, %d restart(s))",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), restarts);
+                std::chrono::duration<double>(Clock::now() - t0).count(), restarts);
   say(line);
 }
 

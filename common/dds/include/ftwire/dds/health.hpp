@@ -19,10 +19,10 @@ namespace ftwire::dds {
 
 enum class HealthState : std::uint8_t { kStarting = 0, kOk = 1, kDegraded = 2, kError = 3, kStopping = 4 };
 
-/// A peer discovered this long ago (s) whose DDS Security handshake has not completed is
-/// reported in Health.peers_unauthenticated, and an ok service reports itself degraded: a
-/// handshake normally completes within 2 s, also on a loaded 2-core machine, and one that
-/// stalls (Fast DDS 2.9 does not retry it) leaves the pair without any topic.
+/// Health.peers_unauthenticated names every peer whose DDS Security handshake has not (yet)
+/// completed; one discovered this long ago (s) makes an ok service report itself degraded, the
+/// peer named in last_error: a handshake normally completes within 2 s, also on a loaded 2-core
+/// machine, and one that stalls (Fast DDS 2.9 does not retry it) leaves the pair without any topic.
 inline constexpr double kHandshakeStallS = 5.0;
 
 class HealthPublisher {
