@@ -25,6 +25,7 @@
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/mcap/reader.hpp"
+#include "ftwire/test/chain_config.hpp"
 #include "ftwire/test/domains.hpp"
 #include "service_harness.hpp"
 
@@ -36,20 +37,6 @@ namespace msg = wire_msgs::msg;
 using nlohmann::json;
 
 const std::string kNpmDir = FTWIRE_MCAP_TEST_NPM_DIR;
-
-std::string config(int domain) {
-  std::ostringstream c;
-  c << "dds: {domain_id: " << domain << "}\n"
-    << "ftwire-sim:\n  mode: realtime\n  tick: 0.01\n  truth_rate_hz: 50\n"
-    << "  world:\n    seed: 4\n    wire: {preset: nitinol-3mm-820}\n"
-    << "ftwire-sensing:\n  driver: sim\n  pipeline:\n"
-    << "    frame: {preset: reference_hardware}\n"
-    << "    gravity: {mass_kg: 0.35, cog_m: [0, 0, 0.06]}\n"
-    << "    tare: {bias: [0.012, -0.008, 0.004, 0.35, -0.22, 0.6]}\n"
-    << "ftwire-shape:\n  nominal: {c: [0.214, 0.278, 0.278], length: 0.82}\n  stability: false\n"
-    << "  monitor: {enabled: false}\n  collision: {enabled: false}\n";
-  return c.str();
-}
 
 json last_json_line(const std::string& out) {
   std::stringstream ss(out);
@@ -85,7 +72,7 @@ std::uint16_t channel_of(const mcap::Recording& r, const std::string& topic) {
 TEST(McapRecord, RecordsTheBusReadsWithMcapCoreAndReplayReproducesTheShapes) {
   const std::string dir = temp_dir("mcap-record");
   const std::string file = dir + "/run.mcap";
-  const std::string cfg = write_config("mcap-record", config(domain::kMcapRecord));
+  const std::string cfg = write_config("mcap-record", sim_chain_config(domain::kMcapRecord));
   auto sim = std::make_unique<ChildProcess>(std::vector<std::string>{binary("ftwire-sim"), "--config", cfg});
   auto sensing =
       std::make_unique<ChildProcess>(std::vector<std::string>{binary("ftwire-sensing"), "--config", cfg});
@@ -182,7 +169,7 @@ TEST(McapRecord, RecordsTheBusReadsWithMcapCoreAndReplayReproducesTheShapes) {
     ASSERT_TRUE(decode<msg::WireShapePubSubType>(m, s));
     recorded[s.source_sequence()] = s;
   }
-  const std::string cfg2 = write_config("mcap-replay", config(domain::kMcapReplay));
+  const std::string cfg2 = write_config("mcap-replay", sim_chain_config(domain::kMcapReplay));
   ChildProcess shape2({binary("ftwire-shape"), "--config", cfg2});
   auto p = make_participant(domain::kMcapReplay, "mcap-test", &error);
   ASSERT_TRUE(p) << error;

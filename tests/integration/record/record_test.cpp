@@ -38,6 +38,7 @@
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
+#include "ftwire/test/chain_config.hpp"
 #include "ftwire/test/domains.hpp"
 #include "service_harness.hpp"
 
@@ -45,20 +46,6 @@ namespace ftwire::test {
 namespace {
 using namespace std::chrono_literals;
 namespace msg = wire_msgs::msg;
-
-std::string config(int domain) {
-  std::ostringstream c;
-  c << "dds: {domain_id: " << domain << "}\n"
-    << "ftwire-sim:\n  mode: realtime\n  tick: 0.01\n  truth_rate_hz: 50\n"
-    << "  world:\n    seed: 4\n    wire: {preset: nitinol-3mm-820}\n"
-    << "ftwire-sensing:\n  driver: sim\n  pipeline:\n"
-    << "    frame: {preset: reference_hardware}\n"
-    << "    gravity: {mass_kg: 0.35, cog_m: [0, 0, 0.06]}\n"
-    << "    tare: {bias: [0.012, -0.008, 0.004, 0.35, -0.22, 0.6]}\n"
-    << "ftwire-shape:\n  nominal: {c: [0.214, 0.278, 0.278], length: 0.82}\n  stability: false\n"
-    << "  monitor: {enabled: false}\n  collision: {enabled: false}\n";
-  return c.str();
-}
 
 struct Table {
   std::map<std::string, std::size_t> col;
@@ -106,7 +93,7 @@ bool occluded_marker_column(const std::string& name, double visible) {
 TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   constexpr int kDomain = domain::kRecord;
   const auto t_start = std::chrono::steady_clock::now();
-  const std::string cfg = write_config("record", config(kDomain));
+  const std::string cfg = write_config("record", sim_chain_config(kDomain));
   const std::string dir = temp_dir("record-out") + "/rec";
 
   std::string error;
