@@ -270,11 +270,12 @@ int run(const Options& o) {
   // (ftwire-sensing dead or stalled: the wrench would not belong to the markers). Which streams
   // have writers is read by the main loop (never under `mutex`: asking a reader for its match
   // status inside another reader's callback could deadlock with the middleware's own locks) and
-  // known once all five matched or kSettle after the tap was made (discovery); until then
-  // triggers wait.
+  // known once all five matched or kSettle after the tap was made (discovery: 1 s was too short
+  // at a load average of 7, the ArmState writer matched later and row 0 had NaN arm columns);
+  // until then triggers wait.
   constexpr std::int64_t kMaxWait = 2'000'000'000LL;
   constexpr std::int64_t kMaxStateAge = 500'000'000LL;
-  constexpr auto kSettle = std::chrono::milliseconds(1000);
+  constexpr auto kSettle = std::chrono::milliseconds(3000);
   constexpr unsigned kAllStreams = dataset::kStreamWireState | dataset::kStreamRawWrench |
                                    dataset::kStreamArm | dataset::kStreamMarkers | dataset::kStreamShape;
   constexpr unsigned kUnknown = ~0u;
