@@ -16,7 +16,7 @@ window.ftwireStats = stats;
 
 // ---- three.js scene -------------------------------------------------------------------------
 const container = document.getElementById('view');
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+const renderer = new THREE.WebGLRenderer({ antialias: false });
 renderer.setPixelRatio(1);
 container.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
@@ -62,6 +62,7 @@ function resize() {
   }
   camera.updateProjectionMatrix();
   chartDirty = true;
+  sceneDirty = true;
 }
 
 function color(c) {
@@ -69,10 +70,21 @@ function color(c) {
   col.setRGB(c?.r ?? 1, c?.g ?? 1, c?.b ?? 1, THREE.SRGBColorSpace);
   return col;
 }
+// Materials by colour and lighting, shared and never disposed: ftwire's colours are a fixed
+// palette, and a material created per message (then disposed) makes three.js compile and link
+// its shader program again every frame — the page's bottleneck in software WebGL.
+const materials = new Map();
 function material(c, lit) {
-  const opts = { color: color(c), transparent: (c?.a ?? 1) < 1, opacity: c?.a ?? 1 };
-  if (opts.transparent) opts.depthWrite = false;
-  return lit ? new THREE.MeshLambertMaterial(opts) : new THREE.MeshBasicMaterial(opts);
+  const r = c?.r ?? 1, g = c?.g ?? 1, b = c?.b ?? 1, a = c?.a ?? 1;
+  const key = `${lit ? 1 : 0}:${r}:${g}:${b}:${a}`;
+  let m = materials.get(key);
+  if (!m) {
+    const opts = { color: color(c), transparent: a < 1, opacity: a };
+    if (opts.transparent) opts.depthWrite = false;
+    m = lit ? new THREE.MeshLambertMaterial(opts) : new THREE.MeshBasicMaterial(opts);
+    materials.set(key, m);
+  }
+  return m;
 }
 function applyPose(obj, pose) {
   const p = pose?.position, q = pose?.orientation;
@@ -80,73 +92,138 @@ function applyPose(obj, pose) {
   if (q) obj.quaternion.set(q.x, q.y, q.z, q.w).normalize();
 }
 
-// A polyline as a three.js curve (linear between points, by arc length), for TubeGeometry.
-class Polyline extends THREE.Curve {
-  constructor(points) {
-    super();
-    this.points = points;
-    this.cum = [0];
-    for (let i = 1; i < points.length; i++) this.cum.push(this.cum[i - 1] + points[i].distanceTo(points[i - 1]));
+// Unit shapes shared by every sphere, cube, cylinder and arrow (scaled per object).
+const unitSphere = new THREE.SphereGeometry(0.5, 16, 12);
+const unitBox = new THREE.BoxGeometry(1, 1, 1);
+const cylinders = new Map();  // "top:bottom" scale → geometry
+function unitCylinder(top, bottom) {
+  const key = `${top}:${bottom}`;
+  let g = cylinders.get(key);
+  if (!g) {
+    g = new THREE.CylinderGeometry(0.5 * top, 0.5 * bottom, 1, 24);
+    g.rotateX(Math.PI / 2);  // three's cylinders stand on y, Foxglove's on z
+    cylinders.set(key, g);
   }
-  getPoint(t, target = new THREE.Vector3()) {
-    const total = this.cum[this.cum.length - 1];
-    const s = Math.min(Math.max(t, 0), 1) * total;
-    let i = 1;
-    while (i < this.cum.length - 1 && this.cum[i] < s) i++;
-    const seg = this.cum[i] - this.cum[i - 1];
-    const u = seg > 0 ? (s - this.cum[i - 1]) / seg : 0;
-    return target.copy(this.points[i - 1]).lerp(this.points[i], u);
+  return g;
+}
+// Arrow parts along +x from 0 to 1, diameter 1.
+const unitShaft = new THREE.CylinderGeometry(0.5, 0.5, 1, 12).rotateZ(-Math.PI / 2).translate(0.5, 0, 0);
+const unitHead = new THREE.ConeGeometry(0.5, 1, 16).rotateZ(-Math.PI / 2).translate(0.5, 0, 0);
+
+// A line strip as a tube (unlit, so positions only): a ring of vertices at every point, oriented
+// by parallel transport along the polyline. Its buffers are kept and rewritten in place for the
+// next update of the same entity, grown only when a line has more points than they hold.
+const radial = 8;
+class Tube {
+  constructor() {
+    this.capacity = 0;
+    this.mesh = new THREE.Mesh(new THREE.BufferGeometry(), undefined);
+    this.mesh.frustumCulled = false;  // its bounds change with every update
+    this.t = new THREE.Vector3(); this.n = new THREE.Vector3(); this.b = new THREE.Vector3();
+    this.tmp = new THREE.Vector3();
   }
+  grow(rings) {
+    this.capacity = Math.max(rings, 2 * this.capacity, 16);
+    this.mesh.geometry.dispose();
+    const g = new THREE.BufferGeometry();
+    const pos = new THREE.BufferAttribute(new Float32Array(3 * radial * this.capacity), 3);
+    pos.setUsage(THREE.DynamicDrawUsage);
+    g.setAttribute('position', pos);
+    const idx = new Uint32Array(6 * radial * (this.capacity - 1));
+    let k = 0;
+    for (let i = 0; i + 1 < this.capacity; i++) {
+      for (let j = 0; j < radial; j++) {
+        const a = i * radial + j, b = i * radial + (j + 1) % radial, c = a + radial, d = b + radial;
+        idx[k++] = a; idx[k++] = c; idx[k++] = b; idx[k++] = b; idx[k++] = c; idx[k++] = d;
+      }
+    }
+    g.setIndex(new THREE.BufferAttribute(idx, 1));
+    this.mesh.geometry = g;
+  }
+  // Returns false (draws nothing) for fewer than two distinct points.
+  set(line) {
+    const src = line.points || [];
+    const pts = [];
+    for (const p of src) {
+      const v = new THREE.Vector3(p.x, p.y, p.z);
+      if (pts.length === 0 || v.distanceToSquared(pts[pts.length - 1]) > 1e-18) pts.push(v);
+    }
+    const n = pts.length;
+    if (n < 2) return false;
+    if (n > this.capacity) this.grow(n);
+    const radius = Math.max((line.thickness || 0.004) / 2, 1e-4);
+    const pos = this.mesh.geometry.attributes.position;
+    const arr = pos.array;
+    const { t, b, tmp } = this;
+    const nrm = this.n;
+    for (let i = 0; i < n; i++) {
+      const prev = pts[Math.max(i - 1, 0)], next = pts[Math.min(i + 1, n - 1)];
+      t.subVectors(next, prev).normalize();
+      if (i === 0) {  // any normal of the first tangent (as three's Frenet frames pick it)
+        const ax = Math.abs(t.x), ay = Math.abs(t.y), az = Math.abs(t.z);
+        tmp.set(ax <= ay && ax <= az ? 1 : 0, ay < ax && ay <= az ? 1 : 0, az < ax && az < ay ? 1 : 0);
+        nrm.crossVectors(t, tmp).normalize();
+      } else {  // parallel transport of the previous normal
+        nrm.addScaledVector(t, -nrm.dot(t));
+        if (nrm.lengthSq() < 1e-12) { tmp.set(t.y, -t.x, 0); if (tmp.lengthSq() < 1e-12) tmp.set(0, t.z, -t.y); nrm.copy(tmp); }
+        nrm.normalize();
+      }
+      b.crossVectors(t, nrm);
+      const p = pts[i];
+      for (let j = 0; j < radial; j++) {
+        const th = (2 * Math.PI * j) / radial, c = Math.cos(th) * radius, s = Math.sin(th) * radius;
+        const o = 3 * (i * radial + j);
+        arr[o] = p.x + c * nrm.x + s * b.x; arr[o + 1] = p.y + c * nrm.y + s * b.y; arr[o + 2] = p.z + c * nrm.z + s * b.z;
+      }
+    }
+    pos.needsUpdate = true;
+    this.mesh.geometry.setDrawRange(0, 6 * radial * (n - 1));
+    this.mesh.material = material(line.color, false);
+    applyPose(this.mesh, line.pose);
+    return true;
+  }
+  dispose() { this.mesh.geometry.dispose(); }
 }
 
-function lineObject(line) {
-  const pts = (line.points || []).map((p) => new THREE.Vector3(p.x, p.y, p.z));
-  if (pts.length < 2) return null;
-  const curve = new Polyline(pts);
-  const radius = Math.max((line.thickness || 0.004) / 2, 1e-4);
-  const geom = new THREE.TubeGeometry(curve, Math.min(4 * pts.length, 1024), radius, 8, false);
-  const mesh = new THREE.Mesh(geom, material(line.color, false));
-  applyPose(mesh, line.pose);
-  return mesh;
+function part(geometry, mat, pose, size) {
+  const o = new THREE.Mesh(geometry, mat);
+  applyPose(o, pose);
+  if (size) o.scale.set(size.x, size.y, size.z);
+  return o;
 }
-
 function arrowObject(a) {
   const group = new THREE.Group();
   const m = material(a.color, false);
-  const shaft = new THREE.CylinderGeometry(a.shaft_diameter / 2, a.shaft_diameter / 2, a.shaft_length, 12);
-  shaft.rotateZ(-Math.PI / 2);
-  shaft.translate(a.shaft_length / 2, 0, 0);
-  const head = new THREE.ConeGeometry(a.head_diameter / 2, a.head_length, 16);
-  head.rotateZ(-Math.PI / 2);
-  head.translate(a.shaft_length + a.head_length / 2, 0, 0);
-  group.add(new THREE.Mesh(shaft, m), new THREE.Mesh(head, m));
+  const shaft = new THREE.Mesh(unitShaft, m);
+  shaft.scale.set(a.shaft_length, a.shaft_diameter, a.shaft_diameter);
+  const head = new THREE.Mesh(unitHead, m);
+  head.position.set(a.shaft_length, 0, 0);
+  head.scale.set(a.head_length, a.head_diameter, a.head_diameter);
+  group.add(shaft, head);
   applyPose(group, a.pose);
   return group;
 }
 
-function entityObject(e) {
-  const g = new THREE.Group();
-  for (const l of e.lines || []) { const o = lineObject(l); if (o) g.add(o); }
-  for (const s of e.spheres || []) {
-    const o = new THREE.Mesh(new THREE.SphereGeometry(0.5, 16, 12), material(s.color, true));
-    applyPose(o, s.pose); o.scale.set(s.size.x, s.size.y, s.size.z); g.add(o);
+// One drawn entity: a group rebuilt from shared geometries and materials on every update (cheap),
+// and its tubes, whose buffers it keeps.
+class Entity {
+  constructor() { this.group = new THREE.Group(); this.tubes = []; }
+  set(e) {
+    this.group.clear();
+    const lines = e.lines || [];
+    while (this.tubes.length > lines.length) this.tubes.pop().dispose();
+    lines.forEach((l, i) => {
+      if (!this.tubes[i]) this.tubes[i] = new Tube();
+      if (this.tubes[i].set(l)) this.group.add(this.tubes[i].mesh);
+    });
+    for (const s of e.spheres || []) this.group.add(part(unitSphere, material(s.color, true), s.pose, s.size));
+    for (const c of e.cubes || []) this.group.add(part(unitBox, material(c.color, true), c.pose, c.size));
+    for (const c of e.cylinders || []) {
+      this.group.add(part(unitCylinder(c.top_scale ?? 1, c.bottom_scale ?? 1), material(c.color, true), c.pose, c.size));
+    }
+    for (const a of e.arrows || []) this.group.add(arrowObject(a));
   }
-  for (const c of e.cubes || []) {
-    const o = new THREE.Mesh(new THREE.BoxGeometry(1, 1, 1), material(c.color, true));
-    applyPose(o, c.pose); o.scale.set(c.size.x, c.size.y, c.size.z); g.add(o);
-  }
-  for (const c of e.cylinders || []) {
-    const geom = new THREE.CylinderGeometry(0.5 * (c.top_scale ?? 1), 0.5 * (c.bottom_scale ?? 1), 1, 24);
-    geom.rotateX(Math.PI / 2);  // three's cylinders stand on y, Foxglove's on z
-    const o = new THREE.Mesh(geom, material(c.color, true));
-    applyPose(o, c.pose); o.scale.set(c.size.x, c.size.y, c.size.z); g.add(o);
-  }
-  for (const a of e.arrows || []) g.add(arrowObject(a));
-  return g;
-}
-
-function dispose(obj) {
-  obj.traverse((o) => { if (o.geometry) o.geometry.dispose(); if (o.material) o.material.dispose(); });
+  dispose() { for (const t of this.tubes) t.dispose(); this.tubes = []; }
 }
 
 // Entities per topic; every SceneUpdate of ftwire replaces what it names, so only the newest
@@ -156,17 +233,16 @@ const pending = new Map();   // topic → newest SceneUpdate not yet drawn
 function applySceneUpdate(topic, msg) {
   if (!entities.has(topic)) entities.set(topic, new Map());
   const mine = entities.get(topic);
-  const remove = (id) => { const o = mine.get(id); if (o) { scene.remove(o); dispose(o); mine.delete(id); } };
+  const remove = (id) => { const o = mine.get(id); if (o) { scene.remove(o.group); o.dispose(); mine.delete(id); } };
   for (const d of msg.deletions || []) {
     if (d.type === 1) for (const id of [...mine.keys()]) remove(id);
     else remove(d.id);
   }
   for (const e of msg.entities || []) {
-    remove(e.id);
-    const o = entityObject(e);
-    mine.set(e.id, o);
-    scene.add(o);
-    if (!framed && !fixed && topic === '/wire/shape') frameOn(o);
+    let o = mine.get(e.id);
+    if (!o) { o = new Entity(); mine.set(e.id, o); scene.add(o.group); }
+    o.set(e);
+    if (!framed && !fixed && topic === '/wire/shape') frameOn(o.group);
   }
 }
 function frameOn(obj) {
@@ -182,10 +258,11 @@ function frameOn(obj) {
 
 // ---- strip chart of a -------------------------------------------------------------------------
 const chart = document.getElementById('chart');
-const chartCtx = chart.getContext('2d');
+const chartCtx = chart.getContext('2d', { willReadFrequently: true });
 const history = [];  // {t (s), a[6]}
 const windowS = 10;
 let chartDirty = true;
+let sceneDirty = true;  // the 3-D view needs drawing without new data (resize, camera moved)
 const traceColors = ['#ff6b6b', '#ffd166', '#7bd88f', '#4cc9f0', '#b197fc', '#f78c6b'];
 const traceNames = ['τ1', 'τ2', 'τ3', 'f1', 'f2', 'f3'];
 function drawChart() {
@@ -258,11 +335,12 @@ function connect() {
     if (view.byteLength < 13 || view.getUint8(0) !== 1) return;
     const channel = channels.get(view.getUint32(1, true));
     if (!channel) return;
-    const msg = JSON.parse(decoder.decode(new Uint8Array(ev.data, 13)));
     stats.messages++;
     stats.byTopic[channel.topic] = (stats.byTopic[channel.topic] || 0) + 1;
-    if (channel.schemaName === 'foxglove.SceneUpdate') pending.set(channel.topic, msg);
-    else if (channel.topic === '/wire/ft') onWireState(msg);
+    // A SceneUpdate replaces the previous one of its topic: only the newest of each topic is kept,
+    // unparsed, and parsed when the next animation frame draws it.
+    if (channel.schemaName === 'foxglove.SceneUpdate') pending.set(channel.topic, new Uint8Array(ev.data, 13));
+    else if (channel.topic === '/wire/ft') onWireState(JSON.parse(decoder.decode(new Uint8Array(ev.data, 13))));
   };
 }
 
@@ -277,17 +355,22 @@ function animate() {
   requestAnimationFrame(animate);
   stats.frames++;
   const fresh = pending.size > 0 || chartDirty;
-  for (const [topic, msg] of pending) applySceneUpdate(topic, msg);
+  if (controls) controls.update();  // dispatches 'change' (sceneDirty) if the camera moved
+  const drawScene = pending.size > 0 || sceneDirty;
+  for (const [topic, bytes] of pending) applySceneUpdate(topic, JSON.parse(decoder.decode(bytes)));
   pending.clear();
-  if (controls) controls.update();
-  renderer.render(scene, camera);
+  sceneDirty = false;
+  if (drawScene) renderer.render(scene, camera);  // the canvas keeps showing the last frame
   if (chartDirty && !document.body.classList.contains('nochart')) drawChart();
   chartDirty = false;
   if (fresh) { stats.framesWithNewData++; fpsFrames++; }
   const now = performance.now();
   if (now - fpsT0 >= 1000) { fpsShown = (1000 * fpsFrames) / (now - fpsT0); fpsFrames = 0; fpsT0 = now; }
-  statusEl.textContent = `${stats.connected ? 'live' : 'connecting…'} · ${wsUrl} · ${fpsShown.toFixed(0)} updates/s`;
+  const status = `${stats.connected ? 'live' : 'connecting…'} · ${wsUrl} · ${fpsShown.toFixed(0)} updates/s`;
+  if (status !== statusText) { statusText = status; statusEl.textContent = status; }
 }
+let statusText = '';
+if (controls) controls.addEventListener('change', () => { sceneDirty = true; });
 window.addEventListener('resize', resize);
 resize();
 connect();
