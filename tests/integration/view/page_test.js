@@ -65,6 +65,17 @@ function compare(png, shape, c, tol = 40) {
     coverage: covered / Math.max(1, samples) };
 }
 
+// Frame rate: animation frames that drew new data, per second, over 3 s.
+async function frameRate(page) {
+  const sample = () => page.evaluate(() => ({ n: window.ftwireStats.framesWithNewData, all: window.ftwireStats.frames,
+    m: window.ftwireStats.messages, t: performance.now() }));
+  const f0 = await sample();
+  await sleep(3000);
+  const f1 = await sample();
+  const dt = (f1.t - f0.t) / 1000;
+  return { newData: (f1.n - f0.n) / dt, animation: (f1.all - f0.all) / dt, messages: (f1.m - f0.m) / dt };
+}
+
 (async () => {
   const result = { consoleErrors: [] };
   const browser = await puppeteer.launch({ executablePath: chromium, headless: true,
@@ -81,14 +92,7 @@ function compare(png, shape, c, tol = 40) {
     await page.waitForFunction(() => window.ftwireStats && window.ftwireStats.byTopic['/wire/shape'] > 3 &&
       window.ftwireStats.byTopic['/wire/truth'] > 3, { timeout: 20000 });
     await sleep(500);
-    // Frame rate: animation frames that drew new data, per second, over 3 s.
-    const f0 = await page.evaluate(() => ({ n: window.ftwireStats.framesWithNewData, all: window.ftwireStats.frames,
-      m: window.ftwireStats.messages, t: performance.now() }));
-    await sleep(3000);
-    const f1 = await page.evaluate(() => ({ n: window.ftwireStats.framesWithNewData, all: window.ftwireStats.frames,
-      m: window.ftwireStats.messages, t: performance.now() }));
-    const dt = (f1.t - f0.t) / 1000;
-    result.fps = { newData: (f1.n - f0.n) / dt, animation: (f1.all - f0.all) / dt, messages: (f1.m - f0.m) / dt };
+    result.fps = await frameRate(page);
 
     const shot1 = PNG.sync.read(Buffer.from(await page.screenshot({ path: path.join(outDir, 'front1.png') })));
     result.phase1 = { estimate: compare(shot1, S.estimate1, S.colors.estimate), truth: compare(shot1, S.truth1, S.colors.truth),
@@ -114,6 +118,7 @@ function compare(png, shape, c, tol = 40) {
     await page.waitForFunction(() => window.ftwireStats && window.ftwireStats.byTopic['/wire/ft'] > 30, { timeout: 20000 });
     await sleep(2500);
     await page.screenshot({ path: path.join(outDir, 'view.png') });
+    result.fpsUser = await frameRate(page);
   } catch (e) {
     result.error = String(e && e.message || e);
   } finally {

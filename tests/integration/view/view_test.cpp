@@ -442,13 +442,18 @@ TEST_F(View, PageDrawsTheWireWhereItIs) {
   // The comparison tells shapes apart: the estimate of each phase does not fit the other shape.
   EXPECT_LT(r["phase1"]["estimateAgainstShape2"]["insideFraction"].get<double>(), 0.6) << r["phase1"].dump();
   EXPECT_LT(r["phase2"]["estimateAgainstShape1"]["insideFraction"].get<double>(), 0.6) << r["phase2"].dump();
-  // The page keeps drawing new data (the data come at 100 Hz). The target is 30 frames/s;
-  // with software rendering (SwiftShader) on this 2-core machine the page drew 5.4 frames/s while
-  // the machine was loaded, so the gate is that it updates at all and the figure is printed.
-  EXPECT_GE(r["fps"]["newData"].get<double>(), 1.0) << r["fps"].dump();
+  // The page draws new data (the data come at 100 Hz) at the target of 30 frames/s, in
+  // software rendering (SwiftShader) on a loaded 2-core machine: 32–53 frames/s with the fixed
+  // camera, 19–41 as a user sees it (a trivial three.js scene: ~59, the 60 Hz of the animation
+  // frames). The user's view is gated at about half its lowest figure, against regressions.
+  EXPECT_GE(r["fps"]["newData"].get<double>(), 30.0) << r["fps"].dump();
+  EXPECT_GE(r["fpsUser"]["newData"].get<double>(), 10.0) << r["fpsUser"].dump();
   std::printf("page frame rate: %.1f frames/s with new data, %.1f animation frames/s, %.1f messages/s\n",
               r["fps"]["newData"].get<double>(), r["fps"]["animation"].get<double>(),
               r["fps"]["messages"].get<double>());
+  std::printf("page frame rate as a user sees it (perspective, chart, 1100x700): %.1f frames/s with new data, "
+              "%.1f animation frames/s\n",
+              r["fpsUser"]["newData"].get<double>(), r["fpsUser"]["animation"].get<double>());
   EXPECT_TRUE(fs::exists(out_dir + "/view.png"));
   const int rc = view.child->terminate();
   EXPECT_EQ(rc, 0) << view.child->stderr_text();
