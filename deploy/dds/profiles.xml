@@ -17,6 +17,9 @@
         <transport_id>ftwire_shm</transport_id>
         <type>SHM</type>
         <segment_size>4194304</segment_size>
+        <!-- A full port's reader is asked whether it lives, on the sending thread: 1 s by default,
+             which froze producers for a second when a consumer was killed. -->
+        <healthy_check_timeout_ms>100</healthy_check_timeout_ms>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="ftwire_participant" is_default_profile="true">

@@ -1,6 +1,8 @@
 #include "ftwire/dds/participant.hpp"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <tinyxml2.h>
@@ -217,6 +219,25 @@ void add_security(const SecurityConfig& s, fd::DomainParticipantQos& qos) {
   add("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + s.permissions);
   add("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
+/// Fast DDS's shared-memory transport, finding a reader's port full, waits on the *sending*
+/// thread for the reader's process to answer a health check: up to 1 s by default. So a consumer
+/// killed with SIGKILL froze its producers for about a second (the simulator's ArmState and
+/// ftwire-sensing's WireState, measured by `ftwire experiment faults`: kill→hold 1017 ms). Where
+/// no profile chose the transports, the builtin pair (SHM, then UDPv4, as Fast DDS builds it) is
+/// set here with that wait at kShmHealthCheckMs; a profile's transports are left as they are
+/// (deploy/dds/profiles.xml sets the same value).
+constexpr std::uint32_t kShmHealthCheckMs = 100;
+
+void use_short_shm_health_check(fd::DomainParticipantQos& qos) {
+  auto& t = qos.transport();
+  if (!t.use_builtin_transports || !t.user_transports.empty()) return;
+  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+  shm->healthy_check_timeout_ms(kShmHealthCheckMs);
+  t.user_transports.push_back(shm);
+  t.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  t.use_builtin_transports = false;
+}
+
 }  // namespace
 
 /// Turns Fast DDS's participant-level callbacks into the one-line reports of
@@ -344,6 +365,7 @@ std::shared_ptr<Participant> Participant::create(const ParticipantConfig& config
   // (name, discovery servers, security properties) goes on top and leaves the transports alone.
   fd::DomainParticipantQos qos;
   if (!profile_qos(config.profiles_file, qos, error)) return nullptr;
+  use_short_shm_health_check(qos);
   qos.name(config.name);
   if (!config.discovery_server.empty() && !add_discovery_servers(config.discovery_server, qos, error)) {
     return nullptr;

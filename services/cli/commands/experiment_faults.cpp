@@ -418,6 +418,10 @@ void FaultExperiment::run_case(system::System& sys, Case& c, const control::Expe
       if (!moving) return false;
       executing_id = fresh->id;
       c.kill_step = last_step;
+      // What ftwire-identify must come back with: its parameters when it dies (a sample taken at
+      // a rest after the identification may have refined them since).
+      if (c.service == "ftwire-identify")
+        if (const auto pr = sys.params()) params_before_ = *pr;
       t_kill = steady_ns();
       sys.kill_child(c.service);
       c.killed = true;
