@@ -70,6 +70,18 @@ function(ftwire_add_gtest name)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
 endfunction()
 
+# ftwire_sanitizer_regex_warning(<target>): for targets whose sources include <regex>. GCC 12
+# with -fsanitize=address at -O2 reports -Wmaybe-uninitialized inside libstdc++'s regex NFA
+# (std::function moved in bits/regex_automaton.h:149, `_NFA::_M_insert_subexpr_end`): a false
+# positive in the library header, not in project code (GCC's manual, -fsanitize=address: sanitizers
+# "tend to increase the rate of false positive warnings, most notably those around
+# -Wmaybe-uninitialized"). Only in a GCC sanitizer build (the asan / tsan presets) it stays a warning.
+function(ftwire_sanitizer_regex_warning target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    target_compile_options(${target} PRIVATE -Wno-error=maybe-uninitialized)
+  endif()
+endfunction()
+
 # ftwire_add_benchmark(<name> SOURCES ... DEPS ...): not a test; run with tests/bench/run.
 function(ftwire_add_benchmark name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})

@@ -12,3 +12,4 @@ target_compile_options(ftwire_security_peer PRIVATE ${FTWIRE_WARNINGS})
 ftwire_add_gtest(security_test SOURCES security_test.cpp
   DEPS ftwire::dds ftwire_test_support LABELS integration TIMEOUT 240)
 add_dependencies(security_test ftwire-sim ftwire-sensing ftwire-arm ftwire_security_peer)
+ftwire_sanitizer_regex_warning(security_test)

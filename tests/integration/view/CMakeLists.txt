@@ -17,6 +17,7 @@ ftwire_add_gtest(view_test SOURCES view_test.cpp
   DEPS ftwire::view ftwire::dds ftwire_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 240)
 # The page test renders in software (SwiftShader): alone, so its frame rate measures the page.
 set_tests_properties(view_test PROPERTIES RUN_SERIAL TRUE)
+ftwire_sanitizer_regex_warning(view_test)
 target_compile_definitions(view_test PRIVATE FTWIRE_VIEW_TEST_NPM_DIR="${_npm}" FTWIRE_VIEW_WEB_DIR="${FTWIRE_WEB_DIR}"
                                              FTWIRE_VIEW_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/view")
 add_dependencies(view_test ftwire view_test_npm)

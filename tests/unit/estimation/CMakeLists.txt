@@ -17,3 +17,4 @@ endif()
 # WireState.flags: the IDL's comments, INVALID_MASK, the code's mask and the README agree.
 ftwire_add_gtest(test_wire_flags_doc SOURCES test_wire_flags_doc.cpp
   DEPS ftwire::estimation ftwire::msgs LABELS unit TIMEOUT 30)
+ftwire_sanitizer_regex_warning(test_wire_flags_doc)
