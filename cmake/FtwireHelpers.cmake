@@ -54,6 +54,17 @@ if(NOT FTWIRE_DATA_DIR)
 endif()
 set(FTWIRE_DATA_DIR "${FTWIRE_DATA_DIR}" CACHE PATH "Folder holding shared/data measurement sets")
 
+# Every test TIMEOUT is multiplied by FTWIRE_TEST_TIMEOUT_MULTIPLIER: 1 normally, more in the
+# sanitizer presets (asan / tsan), whose binaries run 10-35x slower than Release (measured:
+# test_sim_dataset 2.5 s -> 84 s, test_identification_gravity 0.9 s -> 28 s under ASan + UBSan).
+# Only the time limits change, never what the tests assert.
+set(FTWIRE_TEST_TIMEOUT_MULTIPLIER 1 CACHE STRING "Factor on every test's TIMEOUT (sanitizer builds)")
+# ftwire_test_timeout(<out-var> <seconds>): <seconds> x FTWIRE_TEST_TIMEOUT_MULTIPLIER.
+function(ftwire_test_timeout out seconds)
+  math(EXPR scaled "${seconds} * ${FTWIRE_TEST_TIMEOUT_MULTIPLIER}")
+  set(${out} ${scaled} PARENT_SCOPE)
+endfunction()
+
 # ftwire_add_gtest(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
 function(ftwire_add_gtest name)
   cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -66,6 +77,7 @@ function(ftwire_add_gtest name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()
+  ftwire_test_timeout(A_TIMEOUT ${A_TIMEOUT})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}")
 endfunction()

@@ -14,5 +14,6 @@ if(TARGET ftwire)
   add_test(NAME plan_netns_test
     COMMAND ${CMAKE_SOURCE_DIR}/deploy/launch-netns.sh --test --bin-dir ${CMAKE_BINARY_DIR}/bin
             --scene ${CMAKE_SOURCE_DIR}/deploy/scenes/narrow_passage.yaml)
-  set_tests_properties(plan_netns_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS "integration;planning")
+  ftwire_test_timeout(_timeout 120)
+  set_tests_properties(plan_netns_test PROPERTIES TIMEOUT ${_timeout} SKIP_RETURN_CODE 77 LABELS "integration;planning")
 endif()

@@ -68,7 +68,8 @@ add_test(NAME ros2_interop_cyclone
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop.sh --bin ${CMAKE_BINARY_DIR}/bin
           --source-dir ${CMAKE_SOURCE_DIR} --domain ${_d_lo} --transport localhost
           --out ${CMAKE_BINARY_DIR}/interop/cyclone-localhost)
-set_tests_properties(ros2_interop_cyclone PROPERTIES LABELS "integration;interop" TIMEOUT 180 RUN_SERIAL TRUE)
+ftwire_test_timeout(_timeout 180)
+set_tests_properties(ros2_interop_cyclone PROPERTIES LABELS "integration;interop" TIMEOUT ${_timeout} RUN_SERIAL TRUE)
 
 # 3. A stand-in robot's ROS 2 stack (Cyclone only): PoseStamped target in, PoseStamped measured
 #    poses out, ftwire-sim's arm as its hardware. ftwire-arm on `driver: {type: pose_stamped}`.
@@ -84,4 +85,5 @@ _ftwire_interop_domain(_d_pose kPoseArm)
 add_test(NAME ros2_pose_arm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pose_arm.sh --bin ${CMAKE_BINARY_DIR}/bin
           --source-dir ${CMAKE_SOURCE_DIR} --domain ${_d_pose} --out ${CMAKE_BINARY_DIR}/interop/pose-arm)
-set_tests_properties(ros2_pose_arm PROPERTIES LABELS "integration;interop" TIMEOUT 90 RUN_SERIAL TRUE)
+ftwire_test_timeout(_timeout 90)
+set_tests_properties(ros2_pose_arm PROPERTIES LABELS "integration;interop" TIMEOUT ${_timeout} RUN_SERIAL TRUE)
