@@ -1,5 +1,6 @@
 #pragma once
 // Shared fixtures: the Nitinol 2 mm, L = 0.82 m scenes of deploy/scenes.
+#include <cstdlib>
 #include <string>
 
 #include "ftwire/planning/planner.hpp"
@@ -9,6 +10,22 @@ namespace ftwire::planning::test {
 
 inline std::string scene_path(const std::string& name) {
   return std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + name + ".yaml";
+}
+
+/// FTWIRE_TEST_TIME_SCALE (environment, set by the asan / tsan test presets; 1 when unset): factor
+/// on the planner's wall-clock budget, since sanitizer builds plan 10-30x slower. The assertions
+/// (a valid path, within the budget) are unchanged.
+inline double time_scale() {
+  const char* s = std::getenv("FTWIRE_TEST_TIME_SCALE");
+  const double v = s != nullptr ? std::strtod(s, nullptr) : 1.0;
+  return v >= 1.0 ? v : 1.0;
+}
+
+/// The scene's problem, with its planner time limit scaled by time_scale().
+inline Problem load_scene(const std::string& name) {
+  Problem p = load_problem(scene_path(name));
+  p.config.time_limit *= time_scale();
+  return p;
 }
 
 /// a (SI) from normalised coordinates for the problem's wire.

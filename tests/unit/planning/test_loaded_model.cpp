@@ -39,7 +39,7 @@ rod::ForwardResult reference(const rod::WireParams& p, const Vec6& a, int points
 }
 
 TEST(LoadedModel, WeightlessIsTheRodModel) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   const auto rod_model = make_rod_model(p.wire, 30);
   for (const auto& model : {make_loaded_rod_model(p.wire, 0.0, kDown, 30),
                             make_loaded_rod_model(p.wire, kRhoA, Vec3::Zero(), 30)}) {
@@ -56,7 +56,7 @@ TEST(LoadedModel, WeightlessIsTheRodModel) {
 }
 
 TEST(LoadedModel, TipIsTheHeavyWiresEquilibrium) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   const auto model = make_loaded_rod_model(p.wire, kRhoA, kDown, 41);
   for (const Vec6& x :
        {hat(0, 0, 2.5, 0, 0, 0), hat(0.2, -0.5, 1.5, -1, 1, 0.5), hat(0, 0.3, 0.5, 2, 0, 1)}) {
@@ -79,7 +79,7 @@ TEST(LoadedModel, TipIsTheHeavyWiresEquilibrium) {
 }
 
 TEST(LoadedModel, TheWireSagsAlongGravity) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   const Vec6 a = from_hat(p, hat(0, 0, 2.5, 0, 0, 0));  // a planar arc in the base x–y plane
   for (const double sign : {-1.0, 1.0}) {
     const auto s = make_loaded_rod_model(p.wire, kRhoA, sign * Vec3(0, 0, 9.80665), 41)->evaluate(a);
@@ -92,7 +92,7 @@ TEST(LoadedModel, TheWireSagsAlongGravity) {
 }
 
 TEST(LoadedModel, BadParametersThrow) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   EXPECT_THROW((void)make_loaded_rod_model(p.wire, -0.01, kDown), std::invalid_argument);
   EXPECT_THROW((void)make_loaded_rod_model(p.wire, kRhoA, Vec3(NAN, 0, 0)), std::invalid_argument);
   rod::WireParams bad = p.wire;
@@ -103,7 +103,7 @@ TEST(LoadedModel, BadParametersThrow) {
 }
 
 TEST(HeavyProblem, RescaledKeepsNormalisedStartAndGoalAndBadInputIsRefused) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   rod::WireParams stiff = p.wire;
   stiff.c = p.wire.c * 5.0;
   stiff.L = 0.9;
@@ -128,7 +128,7 @@ TEST(HeavyProblem, RescaledKeepsNormalisedStartAndGoalAndBadInputIsRefused) {
 }
 
 TEST(LoadedModel, NarrowPassagePlanIsCollisionFreeForTheHeavyWire) {
-  Problem p = load_problem(scene_path("narrow_passage"));
+  Problem p = test::load_scene("narrow_passage");
   // Start and goal: the heavy wire's equilibria at the weightless start and goal poses.
   const HeavyProblem hp = heavy_problem(p, kRhoA, kDown);
   ASSERT_TRUE(hp.ok) << hp.error;

@@ -51,7 +51,7 @@ PlanRequest request(const Problem& p, const std::string& planner = "") {
 }
 
 TEST(Planner, OpenSceneRrtStarPathIsValid) {
-  const Problem p = load_problem(scene_path("open"));
+  const Problem p = test::load_scene("open");
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   const auto r = planner.plan(request(p));
   expect_path_valid(p, r, p.config.motion_resolution);
@@ -63,7 +63,7 @@ TEST(Planner, OpenSceneRrtStarPathIsValid) {
 }
 
 TEST(Planner, NarrowPassageRrtConnectPathIsValid) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   const auto r = planner.plan(request(p, "RRTConnect"));
   expect_path_valid(p, r, p.config.motion_resolution);
@@ -73,7 +73,7 @@ TEST(Planner, NarrowPassageRrtConnectPathIsValid) {
 
 TEST(Planner, NarrowPassageDefaultRrtStarPathIsValid) {
   // The default planner: RRT* seeded with RRTConnect's first path, then refined by RRT*.
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   const auto r = planner.plan(request(p));
   expect_path_valid(p, r, p.config.motion_resolution);
@@ -85,7 +85,7 @@ TEST(Planner, NarrowPassageDefaultRrtStarPathIsValid) {
 }
 
 TEST(Planner, PlainRrtStarStillAvailable) {
-  Problem p = load_problem(scene_path("open"));
+  Problem p = test::load_scene("open");
   p.config.seed_rrtstar = false;
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   const auto r = planner.plan(request(p));
@@ -93,7 +93,7 @@ TEST(Planner, PlainRrtStarStillAvailable) {
 }
 
 TEST(Planner, NWaypointsAreRevalidated) {
-  Problem p = load_problem(scene_path("open"));
+  Problem p = test::load_scene("open");
   p.config.waypoints = 12;
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   const auto r = planner.plan(request(p, "RRTConnect"));
@@ -104,7 +104,7 @@ TEST(Planner, NWaypointsAreRevalidated) {
 }
 
 TEST(Planner, InvalidGoalFailsAtOnceWithReason) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   PlanRequest q = request(p);
   q.goal =
@@ -125,7 +125,7 @@ TEST(Planner, InvalidGoalFailsAtOnceWithReason) {
 }
 
 TEST(Planner, InvalidStartAndBadRequest) {
-  const Problem p = load_problem(scene_path("narrow_passage"));
+  const Problem p = test::load_scene("narrow_passage");
   WirePlanner planner(make_rod_model(p.wire, 50), p.scene, p.config);
   PlanRequest q = request(p);
   q.start = (Vec6() << 0, 0, -1.5 * p.wire.c(2), 0, 0, 0).finished();  // through post_right
@@ -138,7 +138,7 @@ TEST(Planner, InvalidStartAndBadRequest) {
 }
 
 TEST(Planner, GoalShapeIsFittedOrRefusedClearly) {
-  const Problem p = load_problem(scene_path("open"));
+  const Problem p = test::load_scene("open");
   auto model = make_rod_model(p.wire, 50);
   const auto goal_shape = model->evaluate(p.goal).points;
   const ResolvedGoal g = resolve_goal(GoalSpec::from_shape(goal_shape), *model);
@@ -165,10 +165,10 @@ TEST(Planner, GoalShapeIsFittedOrRefusedClearly) {
 }
 
 TEST(Planner, PlannersSelectableByName) {
-  const Problem p = load_problem(scene_path("open"));
+  const Problem p = test::load_scene("open");
   for (const std::string name : {"RRTConnect", "PRMstar", "BITstar"}) {
     PlannerConfig cfg = p.config;
-    cfg.time_limit = 3.0;
+    cfg.time_limit = 3.0 * test::time_scale();
     WirePlanner planner(make_rod_model(p.wire, 50), p.scene, cfg);
     const auto r = planner.plan(request(p, name));
     EXPECT_EQ(r.planner, name);

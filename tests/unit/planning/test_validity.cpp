@@ -20,7 +20,7 @@ using test::scene_path;
 class Validity_ : public ::testing::Test {
  protected:
   void SetUp() override {
-    problem = load_problem(scene_path("narrow_passage"));
+    problem = test::load_scene("narrow_passage");
     model = make_rod_model(problem.wire, 50);
     planner = std::make_unique<WirePlanner>(model, problem.scene, problem.config);
   }
