@@ -55,7 +55,7 @@ endif()
 set(FTWIRE_DATA_DIR "${FTWIRE_DATA_DIR}" CACHE PATH "Folder holding shared/data measurement sets")
 
 # Every test TIMEOUT is multiplied by FTWIRE_TEST_TIMEOUT_MULTIPLIER: 1 normally, more in the
-# sanitizer presets (asan / tsan), whose binaries run 10-35x slower than Release (measured:
+# sanitizer presets (asan / tsan), whose binaries run 4-90x slower than Release (measured:
 # test_sim_dataset 2.5 s -> 84 s, test_identification_gravity 0.9 s -> 28 s under ASan + UBSan).
 # Only the time limits change, never what the tests assert.
 set(FTWIRE_TEST_TIMEOUT_MULTIPLIER 1 CACHE STRING "Factor on every test's TIMEOUT (sanitizer builds)")

@@ -13,8 +13,8 @@ inline std::string scene_path(const std::string& name) {
 }
 
 /// FTWIRE_TEST_TIME_SCALE (environment, set by the asan / tsan test presets; 1 when unset): factor
-/// on the planner's wall-clock budget, since sanitizer builds plan 10-30x slower. The assertions
-/// (a valid path, within the budget) are unchanged.
+/// on the planner's wall-clock budget, since sanitizer builds plan several times slower. The
+/// assertions (a valid path, within the budget) are unchanged.
 inline double time_scale() {
   const char* s = std::getenv("FTWIRE_TEST_TIME_SCALE");
   const double v = s != nullptr ? std::strtod(s, nullptr) : 1.0;
