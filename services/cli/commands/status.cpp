@@ -47,7 +47,9 @@ int run_status(const StatusOptions& o) {
     latest[h.service() + "@" + h.host() + ":" + std::to_string(h.pid())] = h;
   }
   if (o.json) {
-    auto all = nlohmann::json::array();
+    // Keys in this order (ordered_json): docker/healthcheck.sh matches the service, host, pid and
+    // state prefix of each object.
+    auto all = nlohmann::ordered_json::array();
     for (const auto& [key, h] : latest) {
       all.push_back({{"service", h.service()},
                      {"host", h.host()},
@@ -63,7 +65,7 @@ int run_status(const StatusOptions& o) {
                      {"peers_unauthenticated", h.peers_unauthenticated()}});
     }
     // Names and errors come from the network: replaced, not trusted, when not UTF-8.
-    std::printf("%s\n", all.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    std::printf("%s\n", all.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
   } else if (latest.empty()) {
     std::printf("no ftwire services seen on DDS domain %d within %.1f s\n", o.dds.domain, o.wait_s);
   } else {

@@ -263,10 +263,15 @@ void System::wait_authenticated(std::chrono::seconds timeout) {
     pending = std::move(still);
     if (complete) break;
     if (!peer.empty()) {
-      if (restarts == 3)
-        throw Abort("DDS Security: the handshake of " + reporter + " with " + peer + " stalled again");
+      std::string what = "DDS Security: the handshake of ";
+      what += reporter;
+      what += " with ";
+      what += peer;
+      if (restarts == 3) throw Abort(what + " stalled again");
       const std::string victim = (peer == client_ || place(reporter) > place(peer)) ? reporter : peer;
-      say("DDS Security: the handshake of " + reporter + " with " + peer + " stalled; restarting " + victim);
+      what += " stalled; restarting ";
+      what += victim;
+      say(what);
       kill_child(victim, SIGTERM);
       restart_child(victim);
       ++restarts;

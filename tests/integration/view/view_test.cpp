@@ -453,9 +453,10 @@ TEST_F(View, PageDrawsTheWireWhereItIs) {
   std::printf("page frame rate: %.1f frames/s with new data, %.1f animation frames/s, %.1f messages/s\n",
               r["fps"]["newData"].get<double>(), r["fps"]["animation"].get<double>(),
               r["fps"]["messages"].get<double>());
-  std::printf("page frame rate as a user sees it (perspective, chart, 1100x700): %.1f frames/s with new data, "
-              "%.1f animation frames/s\n",
-              r["fpsUser"]["newData"].get<double>(), r["fpsUser"]["animation"].get<double>());
+  std::printf(
+      "page frame rate as a user sees it (perspective, chart, 1100x700): %.1f frames/s with new data, "
+      "%.1f animation frames/s\n",
+      r["fpsUser"]["newData"].get<double>(), r["fpsUser"]["animation"].get<double>());
   EXPECT_TRUE(fs::exists(out_dir + "/view.png"));
   const int rc = view.child->terminate();
   EXPECT_EQ(rc, 0) << view.child->stderr_text();
