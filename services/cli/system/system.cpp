@@ -11,6 +11,7 @@
 
 #include "ftwire/bridge/scene.hpp"
 #include "ftwire/dds/convert.hpp"
+#include "ftwire/dds/handshake_watch.hpp"
 #include "ftwire/dds/health.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -229,54 +230,25 @@ void System::wait_authenticated(std::chrono::seconds timeout) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto end = t0 + timeout;
-  const auto place = [&](const std::string& n) { return std::find(services_.begin(), services_.end(), n); };
-  std::map<std::string, wire_msgs::msg::Health> last;
-  std::map<std::pair<std::string, std::string>, Clock::time_point> pending;  // (reporter, peer) → first seen
+  dds::HandshakeWatch watch(services_, client_);
   int restarts = 0;
   while (true) {
     check();
-    for (auto& h : health_->take_all()) last[h.service()] = std::move(h);
-    const auto now = Clock::now();
-    bool complete = true;
-    std::string reporter;
-    std::string peer;
-    std::map<std::pair<std::string, std::string>, Clock::time_point> still;
-    for (const auto& name : services_) {
-      const auto it = last.find(name);
-      // Each service sees the others and this process (more is fine: an operator's CLI).
-      if (it == last.end() || (it->second.state() != 1 && it->second.state() != 2) ||
-          it->second.peers() < services_.size() || !it->second.peers_unauthenticated().empty()) {
-        complete = false;
-      }
-      if (it == last.end()) continue;
-      for (const auto& p : it->second.peers_unauthenticated()) {
-        if (place(p) == services_.end() && p != client_) continue;  // not ours: a stranger's business
-        const auto key = std::make_pair(name, p);
-        const auto seen = pending.count(key) == 1 ? pending[key] : now;
-        still[key] = seen;
-        if (std::chrono::duration<double>(now - seen).count() >= dds::kHandshakeStallS) {
-          reporter = name;
-          peer = p;
-        }
-      }
-    }
-    pending = std::move(still);
-    if (complete) break;
-    if (!peer.empty()) {
+    for (const auto& h : health_->take_all()) watch.add(h);
+    if (watch.complete(Clock::now())) break;
+    if (const auto stall = watch.stalled()) {
       std::string what = "DDS Security: the handshake of ";
-      what += reporter;
+      what += stall->reporter;
       what += " with ";
-      what += peer;
+      what += stall->peer;
       if (restarts == 3) throw Abort(what + " stalled again");
-      const std::string victim = (peer == client_ || place(reporter) > place(peer)) ? reporter : peer;
       what += " stalled; restarting ";
-      what += victim;
+      what += stall->restart;
       say(what);
-      kill_child(victim, SIGTERM);
-      restart_child(victim);
+      kill_child(stall->restart, SIGTERM);
+      restart_child(stall->restart);
       ++restarts;
-      last.clear();  // reports from before the restart name the old participant
-      pending.clear();
+      watch.reset();
       end = Clock::now() + timeout;
     }
     if (Clock::now() > end) {

@@ -18,6 +18,7 @@
 #include <wire_msgs/msg/TaskStatusPubSubTypes.h>
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -28,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "ftwire/dds/handshake_watch.hpp"
 #include "ftwire/dds/participant.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/topics.hpp"
@@ -89,12 +91,9 @@ class Secured : public ::testing::Test {
                       "  world: {seed: 1, wire: {preset: nitinol-3mm-820}}\n"
                       "ftwire-sensing:\n  driver: sim\n"
                       "ftwire-arm: {samples: 5}\n");
+    config_ = new std::string(config);
     services_ = new std::vector<std::unique_ptr<ChildProcess>>;
-    for (const auto& name : kServices) {
-      services_->push_back(
-          std::make_unique<ChildProcess>(std::vector<std::string>{binary(name), "--config", config},
-                                         std::vector<std::string>{}, *dir_, name));
-    }
+    for (std::size_t i = 0; i < kServices.size(); ++i) services_->push_back(start(i));
     // The operator: this process, with the operator's identity.
     dds::ParticipantConfig pc;
     pc.domain_id = kDomain;
@@ -110,6 +109,44 @@ class Secured : public ::testing::Test {
     status_ = new dds::Subscriber<wire_msgs::msg::TaskStatusPubSubType>(
         *operator_, dds::topics::kTaskStatus, dds::Role::kReliable,
         dds::Subscriber<wire_msgs::msg::TaskStatusPubSubType>::Callback{}, dds::QosOptions{}, 1024);
+    authenticate_all();
+  }
+
+  static std::unique_ptr<ChildProcess> start(std::size_t i) {
+    return std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary(kServices[i]), "--config", *config_}, std::vector<std::string>{},
+        *dir_, kServices[i]);
+  }
+
+  /// What `ftwire demo --secure` does before it starts (dds::HandshakeWatch, the same policy):
+  /// waits until every service has authenticated every other and the operator, restarting the
+  /// service the watch names when a handshake stalls (Fast DDS 2.9 leaves a pair stalled now and
+  /// then on a loaded machine; at most 3 restarts).
+  static void authenticate_all() {
+    dds::Subscriber<wire_msgs::msg::HealthPubSubType> health(*operator_, dds::topics::kHealth,
+                                                             dds::Role::kHealth);
+    dds::HandshakeWatch watch(kServices, "security-test-operator");
+    auto end = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < end) {
+      for (const auto& h : health.take_all()) watch.add(h);
+      if (watch.complete(std::chrono::steady_clock::now())) return;
+      if (const auto stall = watch.stalled()) {
+        ASSERT_LT(restarts_, 3) << "the handshake of " << stall->reporter << " with " << stall->peer
+                                << " stalled again\n"
+                                << logs();
+        std::cerr << "handshake of " << stall->reporter << " with " << stall->peer << " stalled: restarting "
+                  << stall->restart << "\n";
+        const auto i = static_cast<std::size_t>(
+            std::find(kServices.begin(), kServices.end(), stall->restart) - kServices.begin());
+        EXPECT_EQ((*services_)[i]->terminate(), 0) << "SIGTERM must give exit 0";
+        (*services_)[i] = start(i);
+        ++restarts_;
+        watch.reset();
+        end = std::chrono::steady_clock::now() + 60s;
+      }
+      std::this_thread::sleep_for(100ms);
+    }
+    FAIL() << "services not all authenticated with each other within 60 s\n" << logs();
   }
 
   static void TearDownTestSuite() {
@@ -125,6 +162,7 @@ class Secured : public ::testing::Test {
       delete services_;
     }
     delete pki_;
+    delete config_;
     delete dir_;
   }
 
@@ -161,6 +199,8 @@ class Secured : public ::testing::Test {
 
   static std::string* dir_;
   static std::string* pki_;
+  static std::string* config_;
+  static int restarts_;
   static std::vector<std::unique_ptr<ChildProcess>>* services_;
   static std::shared_ptr<dds::Participant>* operator_;
   static dds::Subscriber<wire_msgs::msg::WireStatePubSubType>* state_;
@@ -169,6 +209,8 @@ class Secured : public ::testing::Test {
 };
 std::string* Secured::dir_ = nullptr;
 std::string* Secured::pki_ = nullptr;
+std::string* Secured::config_ = nullptr;
+int Secured::restarts_ = 0;
 std::vector<std::unique_ptr<ChildProcess>>* Secured::services_ = nullptr;
 std::shared_ptr<dds::Participant>* Secured::operator_ = nullptr;
 dds::Subscriber<wire_msgs::msg::WireStatePubSubType>* Secured::state_ = nullptr;
@@ -187,7 +229,7 @@ TEST_F(Secured, ValidIdentityDiscoversAndReceives) {
 
 /// Discovery's view under security: the operator's Participant::peers() lists every service as
 /// authenticated, and every service's Health counts the others and the operator as peers with
-/// none left unauthenticated (what `ftwire demo --secure` waits for before it starts).
+/// none left unauthenticated (the suite's setup waited for it, as `ftwire demo --secure` does).
 TEST_F(Secured, PeersAuthenticatedInDiscoveryAndHealth) {
   dds::Subscriber<wire_msgs::msg::HealthPubSubType> health(*operator_, dds::topics::kHealth,
                                                            dds::Role::kHealth);
@@ -210,8 +252,10 @@ TEST_F(Secured, PeersAuthenticatedInDiscoveryAndHealth) {
     ASSERT_TRUE(last.count(name) == 1) << "no Health from " << name;
     EXPECT_GE(last[name].peers(), kServices.size()) << name << ": the other services and the operator";
     EXPECT_TRUE(last[name].peers_unauthenticated().empty())
-        << name << " reports a stalled handshake with " << last[name].peers_unauthenticated().front();
+        << name << " reports a stalled handshake with " << last[name].peers_unauthenticated().front() << "\n"
+        << logs();
   }
+  RecordProperty("handshake_restarts", restarts_);
   std::map<std::string, bool> seen;
   for (const auto& p : (*operator_)->peers()) {
     if (std::find(kServices.begin(), kServices.end(), p.name) == kServices.end()) continue;

@@ -22,7 +22,8 @@ enum class HealthState : std::uint8_t { kStarting = 0, kOk = 1, kDegraded = 2, k
 /// Health.peers_unauthenticated names every peer whose DDS Security handshake has not (yet)
 /// completed; one discovered this long ago (s) makes an ok service report itself degraded, the
 /// peer named in last_error: a handshake normally completes within 2 s, also on a loaded 2-core
-/// machine, and one that stalls (Fast DDS 2.9 does not retry it) leaves the pair without any topic.
+/// machine, and one that stalls (seen with Fast DDS 2.9 under load: its resends did not finish
+/// it in minutes) leaves the pair without any topic. dds::HandshakeWatch acts on it.
 inline constexpr double kHandshakeStallS = 5.0;
 
 class HealthPublisher {
