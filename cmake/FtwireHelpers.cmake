@@ -105,3 +105,23 @@ function(ftwire_add_benchmark name)
   target_compile_options(${name} PRIVATE ${FTWIRE_WARNINGS})
   target_compile_definitions(${name} PRIVATE FTWIRE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FTWIRE_DATA_DIR="${FTWIRE_DATA_DIR}")
 endfunction()
+
+# ftwire_npm_packages(<stamp-var> PACKAGE_JSON <file> NPM_DIR <dir> [OUT <dir>] [FILES <src@dest,...>]
+#                     COMMENT <text>): a build-time `npm install` of PACKAGE_JSON into NPM_DIR through
+# cmake/FtwireNpm.cmake (FILES copied from NPM_DIR/node_modules to OUT, default NPM_DIR). Sets
+# <stamp-var> to the stamp file to depend on; it says "ok" or "missing: <reason>", and whatever
+# needs the packages skips with that reason.
+function(ftwire_npm_packages stamp_var)
+  cmake_parse_arguments(A "" "PACKAGE_JSON;NPM_DIR;OUT;FILES;COMMENT" "" ${ARGN})
+  find_program(FTWIRE_NPM npm)
+  if(NOT A_OUT)
+    set(A_OUT ${A_NPM_DIR})
+  endif()
+  set(stamp ${A_OUT}/npm.stamp)
+  add_custom_command(OUTPUT ${stamp}
+    COMMAND ${CMAKE_COMMAND} -DNPM=${FTWIRE_NPM} -DPACKAGE_JSON=${A_PACKAGE_JSON} -DNPM_DIR=${A_NPM_DIR}
+            -DOUT=${A_OUT} "-DFILES=${A_FILES}" -DSTAMP=${stamp} -P ${PROJECT_SOURCE_DIR}/cmake/FtwireNpm.cmake
+    DEPENDS ${A_PACKAGE_JSON} ${PROJECT_SOURCE_DIR}/cmake/FtwireNpm.cmake
+    COMMENT "npm: ${A_COMMENT}")
+  set(${stamp_var} ${stamp} PARENT_SCOPE)
+endfunction()

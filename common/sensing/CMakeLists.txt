@@ -22,7 +22,7 @@ ftwire_add_library(sensing
     src/sequence_tracker.cpp
     src/shape_calibration_fit.cpp
     src/tare.cpp
-  DEPS ftwire::geometry Eigen3::Eigen yaml-cpp Threads::Threads
+  DEPS ftwire::geometry ftwire::text Eigen3::Eigen yaml-cpp Threads::Threads
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Calibration procedure's shape-fit adapter: only when the rod model library exists.

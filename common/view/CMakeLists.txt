@@ -8,18 +8,14 @@ target_include_directories(ftwire_view PRIVATE ${CMAKE_BINARY_DIR}/generated)
 # The page, beside the binaries as it is installed (bin/../share/ftwire/web): index.html and
 # view.js from web/, three.js (and its OrbitControls) from npm into vendor/ at build time.
 set(FTWIRE_WEB_DIR ${CMAKE_BINARY_DIR}/share/ftwire/web CACHE INTERNAL "the live-view page in the build tree")
-find_program(FTWIRE_NPM npm)
 set(_web ${CMAKE_CURRENT_SOURCE_DIR}/web)
-add_custom_command(OUTPUT ${FTWIRE_WEB_DIR}/vendor/npm.stamp
-  COMMAND ${CMAKE_COMMAND} -DNPM=${FTWIRE_NPM} -DPACKAGE_JSON=${_web}/package.json
-          -DNPM_DIR=${CMAKE_BINARY_DIR}/npm/web -DOUT=${FTWIRE_WEB_DIR}/vendor
-          "-DFILES=three/build/three.module.js@three.module.js,three/examples/jsm/controls/OrbitControls.js@addons/controls/OrbitControls.js"
-          -DSTAMP=${FTWIRE_WEB_DIR}/vendor/npm.stamp -P ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  DEPENDS ${_web}/package.json ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  COMMENT "npm: three.js for the live-view page")
+ftwire_npm_packages(_stamp PACKAGE_JSON ${_web}/package.json NPM_DIR ${CMAKE_BINARY_DIR}/npm/web
+  OUT ${FTWIRE_WEB_DIR}/vendor
+  FILES "three/build/three.module.js@three.module.js,three/examples/jsm/controls/OrbitControls.js@addons/controls/OrbitControls.js"
+  COMMENT "three.js for the live-view page")
 add_custom_command(OUTPUT ${FTWIRE_WEB_DIR}/index.html ${FTWIRE_WEB_DIR}/view.js
   COMMAND ${CMAKE_COMMAND} -E copy ${_web}/index.html ${_web}/view.js ${FTWIRE_WEB_DIR}/
   DEPENDS ${_web}/index.html ${_web}/view.js)
 add_custom_target(ftwire_view_web ALL
-  DEPENDS ${FTWIRE_WEB_DIR}/vendor/npm.stamp ${FTWIRE_WEB_DIR}/index.html ${FTWIRE_WEB_DIR}/view.js)
+  DEPENDS ${_stamp} ${FTWIRE_WEB_DIR}/index.html ${FTWIRE_WEB_DIR}/view.js)
 install(DIRECTORY ${FTWIRE_WEB_DIR}/ DESTINATION share/ftwire/web PATTERN "npm.stamp" EXCLUDE)

@@ -7,21 +7,10 @@
 #include <sstream>
 
 #include "ftwire/sensing/calibration_procedure.hpp"
+#include "ftwire/text/csv.hpp"
 
 namespace ftwire::learning {
 namespace {
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) {
-    if (!cell.empty() && cell.back() == '\r') cell.pop_back();
-    cells.push_back(cell);
-  }
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
 
 bool parse_cell(const std::string& s, double& v) {
   if (s == "nan" || s == "NaN") {
@@ -40,32 +29,19 @@ std::optional<std::string> read_curve_points(const std::string& path,
   if (!f) return "'" + path + "': cannot read";
   std::string line;
   if (!std::getline(f, line)) return "'" + path + "': empty file";
-  const auto header = split(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const auto header = text::split_csv_row(line);
+  const auto col = text::csv_columns(header);
   const auto sample = col.find("sample");
   if (sample == col.end()) return "'" + path + "': missing column 'sample'";
   std::vector<std::size_t> pc;  // x, y, z column of each point
-  for (int k = 0;; ++k) {
-    // (built with += : GCC 12 -O3 gives a false -Wrestrict on "literal" + std::string)
-    std::string name = "p";
-    name += std::to_string(k);
-    name += "_x";
-    const auto x = col.find(name);
-    name.back() = 'y';
-    const auto y = col.find(name);
-    name.back() = 'z';
-    const auto z = col.find(name);
-    if (x == col.end() || y == col.end() || z == col.end()) break;
-    pc.insert(pc.end(), {x->second, y->second, z->second});
-  }
+  for (const auto& xyz : text::indexed_xyz_columns(col, "p")) pc.insert(pc.end(), xyz.begin(), xyz.end());
   if (pc.size() < 6) return "'" + path + "': no curve point columns p0_x, p0_y, p0_z, p1_x ... (the targets)";
   std::size_t lineno = 1;
   out.clear();
   while (std::getline(f, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = split(line);
+    const auto cells = text::split_csv_row(line);
     const std::string where = "'" + path + "' line " + std::to_string(lineno) + ": ";
     if (cells.size() != header.size())
       return where + std::to_string(cells.size()) + " columns, the header has " +

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "ftwire/text/csv.hpp"
+
 namespace ftwire::sensing {
 
 PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& records,
@@ -51,28 +53,14 @@ PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& re
   return r;
 }
 
-namespace {
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
-    out.push_back(cell);
-  }
-  return out;
-}
-}  // namespace
-
 std::optional<std::string> read_calibration_csv(const std::string& path,
                                                 std::vector<CalibrationRecord>& out) {
   std::ifstream f(path);
   if (!f) return "calibration csv: cannot read '" + path + "'";
   std::string line;
   if (!std::getline(f, line)) return "calibration csv '" + path + "': empty file";
-  const auto header = split(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const auto header = text::split_csv_row(line);
+  const auto col = text::csv_columns(header);
   static const char* kWrench[] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
   std::array<std::size_t, 6> wcol{};
   for (std::size_t i = 0; i < 6; ++i) {
@@ -80,20 +68,7 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
     if (it == col.end()) return "calibration csv '" + path + "': missing column '" + kWrench[i] + "'";
     wcol[i] = it->second;
   }
-  std::vector<std::array<std::size_t, 3>> mcol;
-  for (int k = 0;; ++k) {
-    // (built with += : GCC 12 -O3 gives a false -Wrestrict on "literal" + std::string)
-    std::string name = "m";
-    name += std::to_string(k);
-    name += "_x";
-    const auto x = col.find(name);
-    name.back() = 'y';
-    const auto y = col.find(name);
-    name.back() = 'z';
-    const auto z = col.find(name);
-    if (x == col.end() || y == col.end() || z == col.end()) break;
-    mcol.push_back({x->second, y->second, z->second});
-  }
+  const auto mcol = text::indexed_xyz_columns(col, "m");
   if (mcol.empty()) return "calibration csv '" + path + "': no marker columns m0_x, m0_y, m0_z ...";
   const auto sample_col = col.find("sample");
   const auto flags_col = col.find("state_flags");
@@ -119,7 +94,7 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
     if (f.eof())
       return "calibration csv '" + path + "' line " + std::to_string(lineno) +
              ": the last row has no line end (torn row: the writer stopped while writing it)";
-    const auto cells = split(line);
+    const auto cells = text::split_csv_row(line);
     if (cells.size() != header.size())
       return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": " +
              std::to_string(cells.size()) + " columns, the header has " + std::to_string(header.size()) +

@@ -6,14 +6,10 @@ endif()
 # Foxglove's ros2msg parser and CDR decoder; npm packages fetched at build time into
 # build/…/npm/mcap-tests, the test skips and says why without them), then `ftwire replay` into a
 # fresh ftwire-shape, whose shapes must reproduce the recorded ones; bad input and SIGTERM.
-find_program(FTWIRE_NPM npm)
 set(_npm ${CMAKE_BINARY_DIR}/npm/mcap-tests)
-add_custom_command(OUTPUT ${_npm}/npm.stamp
-  COMMAND ${CMAKE_COMMAND} -DNPM=${FTWIRE_NPM} -DPACKAGE_JSON=${CMAKE_CURRENT_SOURCE_DIR}/package.json
-          -DNPM_DIR=${_npm} -DOUT=${_npm} -DFILES= -DSTAMP=${_npm}/npm.stamp -P ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  COMMENT "npm: @mcap/core, fzstd and Foxglove's ros2msg decoders for the MCAP tests")
-add_custom_target(mcap_test_npm ALL DEPENDS ${_npm}/npm.stamp)
+ftwire_npm_packages(_stamp PACKAGE_JSON ${CMAKE_CURRENT_SOURCE_DIR}/package.json NPM_DIR ${_npm}
+  COMMENT "@mcap/core, fzstd and Foxglove's ros2msg decoders for the MCAP tests")
+add_custom_target(mcap_test_npm ALL DEPENDS ${_stamp})
 ftwire_add_gtest(mcap_record_test SOURCES mcap_record_test.cpp
   DEPS ftwire::mcap ftwire::dds ftwire_test_support nlohmann_json::nlohmann_json
   LABELS integration TIMEOUT 180)

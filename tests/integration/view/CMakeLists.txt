@@ -7,12 +7,9 @@ if(NOT TARGET ftwire OR NOT TARGET ftwire_view)
   return()
 endif()
 set(_npm ${CMAKE_BINARY_DIR}/npm/view-tests)
-add_custom_command(OUTPUT ${_npm}/npm.stamp
-  COMMAND ${CMAKE_COMMAND} -DNPM=${FTWIRE_NPM} -DPACKAGE_JSON=${CMAKE_CURRENT_SOURCE_DIR}/package.json
-          -DNPM_DIR=${_npm} -DOUT=${_npm} -DFILES= -DSTAMP=${_npm}/npm.stamp -P ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_SOURCE_DIR}/cmake/FtwireNpm.cmake
-  COMMENT "npm: Foxglove client, schemas and puppeteer-core for the view tests")
-add_custom_target(view_test_npm ALL DEPENDS ${_npm}/npm.stamp)
+ftwire_npm_packages(_stamp PACKAGE_JSON ${CMAKE_CURRENT_SOURCE_DIR}/package.json NPM_DIR ${_npm}
+  COMMENT "Foxglove client, schemas and puppeteer-core for the view tests")
+add_custom_target(view_test_npm ALL DEPENDS ${_stamp})
 ftwire_add_gtest(view_test SOURCES view_test.cpp
   DEPS ftwire::view ftwire::dds ftwire_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 240)
 # The page test renders in software (SwiftShader): alone, so its frame rate measures the page.

@@ -1,0 +1,39 @@
+/// ftwire::text CSV helpers: the cell split every recording reader uses, and the indexed x/y/z
+/// column lookup (markers m<k>_*, curve points p<k>_*).
+#include <gtest/gtest.h>
+
+#include "ftwire/text/csv.hpp"
+
+namespace ftwire::text {
+namespace {
+
+TEST(SplitCsvRow, CellsCrAndBlanks) {
+  EXPECT_EQ(split_csv_row("a,b,c"), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(split_csv_row("1.5,2 ,3\r"), (std::vector<std::string>{"1.5", "2", "3"})) << "CRLF and a blank";
+  EXPECT_EQ(split_csv_row("x"), (std::vector<std::string>{"x"}));
+}
+
+TEST(SplitCsvRow, EmptyCellsKeepTheirPlace) {
+  EXPECT_EQ(split_csv_row("a,,c"), (std::vector<std::string>{"a", "", "c"}));
+  EXPECT_EQ(split_csv_row("a,b,").size(), 3u) << "a trailing comma is an empty last cell, not nothing";
+  EXPECT_EQ(split_csv_row(",").size(), 2u);
+  EXPECT_EQ(split_csv_row("").size(), 1u);
+}
+
+TEST(IndexedXyzColumns, InOrderUpToTheFirstIncompleteTriple) {
+  const auto col = csv_columns(split_csv_row("sample,m0_x,m0_y,m0_z,p0_x,m1_z,m1_y,m1_x,m2_x,m2_y"));
+  const auto m = indexed_xyz_columns(col, "m");
+  ASSERT_EQ(m.size(), 2u) << "m2 has no z column";
+  EXPECT_EQ(m[0], (std::array<std::size_t, 3>{1, 2, 3}));
+  EXPECT_EQ(m[1], (std::array<std::size_t, 3>{7, 6, 5})) << "x, y, z whatever the header order";
+  EXPECT_TRUE(indexed_xyz_columns(col, "p").empty()) << "p0 has only x";
+  EXPECT_TRUE(indexed_xyz_columns(col, "q").empty());
+}
+
+TEST(IndexedXyzColumns, AGapEndsTheList) {
+  const auto col = csv_columns(split_csv_row("m0_x,m0_y,m0_z,m2_x,m2_y,m2_z"));
+  EXPECT_EQ(indexed_xyz_columns(col, "m").size(), 1u) << "m1 missing: m2 is not reached";
+}
+
+}  // namespace
+}  // namespace ftwire::text
