@@ -17,7 +17,9 @@
 #   --test               run twice (multicast discovery, then the discovery server) and check:
 #                        a plan file with waypoints and shapes; `ftwire status` on the robot side
 #                        sees ftwire-plan; ftwire-plan maps no Fast DDS shared-memory segment
-#                        (the profile applies). Exit 77 (skip) without root or `ip netns`
+#                        (the profile applies); before that, a network partition (link down
+#                        during a request, then up: partition_test). Exit 77 (skip) without
+#                        root or `ip netns`
 # Exit: 0 success, 1 failure, 77 skipped (not root / no ip netns).
 set -euo pipefail
 
@@ -38,7 +40,7 @@ while [[ $# -gt 0 ]]; do
     --out) out="$2"; shift 2 ;;
     --test) test_mode=1; shift ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
     *) echo "launch-netns.sh: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
@@ -165,8 +167,76 @@ run_once() {
   [[ "$rc" == 0 && "$src" == 0 ]]
 }
 
+# A network partition between the planner and the robot side (multicast discovery): the veth
+# link goes down while a plan request is under way, then comes back. Checks: the request ends
+# with the client's clear "no answer" status within its --timeout (exit 1, not a hang); the
+# robot side's own DDS (ftwire-probe, seen by `ftwire status` in the robot namespace) is
+# unaffected; after the link is up again the same ftwire-plan, never restarted, plans again.
+partition_test() {
+  local cfg="$work/plan-partition.yaml" rc=0
+  # refine_time: the optimising planner keeps refining for 8 s, so the request is under way when
+  # the link goes down.
+  printf 'dds:\n  domain_id: %s\nftwire-plan:\n  max_concurrent: 1\n  refine_time: 8\n' "$domain" >"$cfg"
+  multicast on
+  ip netns exec "$ns_ws" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+    "$bin_dir/ftwire-plan" --config "$cfg" >"$work/plan-service-partition.log" 2>&1 &
+  local svc=$!
+  pids+=("$svc")
+  ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+    "$bin_dir/ftwire-probe" --domain "$domain" >"$work/probe.log" 2>&1 &
+  local probe=$!
+  pids+=("$probe")
+  local plan=(plan --scene "$scene" --domain "$domain" --discover 30)
+  # The request: up to 10 s of planning (8 s of refinement), the client waiting 6 s for the
+  # answer; the link goes down once the request is on its way.
+  ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+    "$bin_dir/ftwire" "${plan[@]}" --out "$work/plan-cut.json" --time-limit 10 --timeout 6 \
+    >"$work/client-cut.log" 2>&1 &
+  local client=$!
+  # The request is on its way once ftwire-plan has logged it.
+  for _ in $(seq 300); do grep -q "ftwire-plan: request " "$work/plan-service-partition.log" 2>/dev/null && break; sleep 0.1; done
+  sleep 0.5
+  ip -n "$ns_rb" link set "$veth_rb" down
+  local t0=$SECONDS crc=0
+  wait "$client" || crc=$?
+  local waited=$((SECONDS - t0))
+  cat "$work/client-cut.log"
+  if [[ "$crc" == 1 ]] && grep -q "no answer from ftwire-plan within" "$work/client-cut.log" && ((waited <= 15)); then
+    echo "PASS: partition: the cut request ended with 'no answer' (exit 1) $waited s after the cut"
+  else
+    echo "FAIL: partition: the cut request exited $crc after $waited s without the 'no answer' status"; rc=1
+  fi
+  ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+    "$bin_dir/ftwire" status --domain "$domain" --wait 4 >"$work/status-cut.txt" 2>&1 || true
+  cat "$work/status-cut.txt"
+  if grep -q '^ftwire-probe .* \(ok\|degraded\) ' "$work/status-cut.txt"; then
+    echo "PASS: partition: the robot side's own DDS still works (ftwire-probe seen on the robot side)"
+  else
+    echo "FAIL: partition: the robot side's own DDS stopped"; rc=1
+  fi
+  ip -n "$ns_rb" link set "$veth_rb" up
+  multicast on  # the link's routes went with it
+  if ip netns exec "$ns_rb" env FASTRTPS_DEFAULT_PROFILES_FILE="$profiles" \
+       "$bin_dir/ftwire" "${plan[@]}" --out "$work/plan-healed.json" >"$work/client-healed.log" 2>&1 &&
+     grep -q '"waypoints"' "$work/plan-healed.json" && kill -0 "$svc" 2>/dev/null; then
+    echo "PASS: partition: link up, the same ftwire-plan (pid $svc, not restarted) plans again"
+  else
+    cat "$work/client-healed.log"
+    echo "FAIL: partition: no plan after the link came back"; rc=1
+  fi
+  kill -TERM "$svc" "$probe" 2>/dev/null || true
+  local src=0
+  wait "$svc" || src=$?
+  wait "$probe" 2>/dev/null || true
+  if [[ "$src" != 0 ]]; then
+    echo "FAIL: partition: ftwire-plan exited $src"; cat "$work/plan-service-partition.log"; rc=1
+  fi
+  return "$rc"
+}
+
 if [[ "$test_mode" == 1 ]]; then
   status=0
+  partition_test || status=1
   for ds in 0 1; do
     f="$work/plan-$ds.json"
     what="$([[ $ds == 1 ]] && echo "discovery server $ip_rb:$ds_port, no multicast" || echo "multicast discovery")"
