@@ -14,7 +14,8 @@
 #   test    GoogleTest, Google Benchmark; Node.js and npm (the build fetches the live view's three.js
 #           and the view tests' Foxglove client from the npm registry; an npm that came with another
 #           nodejs package counts as installed); Cyclone DDS and its idlc (the second DDS vendor of
-#           the ROS 2 interop tests, tests/integration/ros2_interop)
+#           the ROS 2 interop tests, tests/integration/ros2_interop); clang and its compiler-rt
+#           (libFuzzer, ASan, UBSan) for the fuzz_smoke test (tests/fuzz/run.sh)
 #   e2e     network namespaces for deploy/launch-netns.sh, Docker engine, docker-compose (v1) and
 #           debootstrap for the e2e_compose test (docker/base-image.sh); chromium (headless, the
 #           live-view page test)
@@ -29,7 +30,8 @@ declare -A GROUPS_PKGS=(
            openssl"
   [torch]="libtorch-dev"
   [lint]="clang-format clang-tidy"
-  [test]="libgtest-dev libgmock-dev libbenchmark-dev nodejs npm cyclonedds-dev cyclonedds-tools"
+  [test]="libgtest-dev libgmock-dev libbenchmark-dev nodejs npm cyclonedds-dev cyclonedds-tools
+          clang libclang-rt-14-dev"
   [e2e]="iproute2 procps docker.io docker-compose debootstrap chromium"
 )
 ALL_GROUPS=(build torch lint test e2e)

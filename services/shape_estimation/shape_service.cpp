@@ -10,6 +10,9 @@
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/estimation/loaded_backend.hpp"
+#ifdef FTWIRE_HAVE_LEARNING
+#include "ftwire/learning/learned_backend.hpp"
+#endif
 #include "ftwire/estimation/shape_uncertainty.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/service/logging.hpp"
@@ -34,17 +37,32 @@ std::string ShapeService::describe() const {
   return "consumes " + std::string(kWireState) + ", " + std::string(kParams) + " (latched), " +
          std::string(kArmState) + "; produces " + std::string(kShape) + ", " + std::string(kShapeMarker) +
          ", " + std::string(kModelResidual) + ", " + std::string(kEvents) + " (backend " + backend_name_ +
-         (loaded_ != nullptr ? ", rho_a " + std::to_string(line_density_kg_m_) + " kg/m" : "") + ")";
+         (loaded_ != nullptr ? ", rho_a " + std::to_string(line_density_kg_m_) + " kg/m" : "") +
+         (model_file_.empty() ? "" : ", model " + model_file_) + ")";
 }
 
 void ShapeService::configure(const config::Config& s) {
-  s.allow_only({"backend", "line_density_kg_m", "gravity_world", "base_orientation_world", "nominal",
-                "points", "stability", "frames", "self_intersection", "steps", "frame_id", "marker_rate_hz",
-                "marker_width_m", "monitor", "collision", "max_backlog", "fusion", "uncertainty"});
+  s.allow_only({"backend", "model_file", "line_density_kg_m", "gravity_world", "base_orientation_world",
+                "nominal", "points", "stability", "frames", "self_intersection", "steps", "frame_id",
+                "marker_rate_hz", "marker_width_m", "monitor", "collision", "max_backlog", "fusion",
+                "uncertainty"});
   fusion_ = control::read_fusion_config(s.section("fusion"), fusion_);
   backend_name_ = s.get<std::string>("backend", "analytic");
-  if (backend_name_ != "analytic" && backend_name_ != "loaded")
-    throw s.error("backend", "must be 'analytic' or 'loaded' (got '" + backend_name_ + "')");
+  if (backend_name_ != "analytic" && backend_name_ != "loaded" && backend_name_ != "learned")
+    throw s.error("backend", "must be 'analytic', 'loaded' or 'learned' (got '" + backend_name_ + "')");
+  // Learned: a model file of `ftwire learn train`; it carries its wire parameters (nominal: is
+  // then not read) and, for the hybrid, its physics backend.
+  model_file_ = s.get<std::string>("model_file", "");
+  if (backend_name_ == "learned" && model_file_.empty())
+    throw s.error("model_file", "backend 'learned' needs model_file: a model of `ftwire learn train`");
+  if (backend_name_ != "learned" && !model_file_.empty())
+    throw s.error("model_file", "is for backend 'learned' (backend is '" + backend_name_ + "')");
+#ifndef FTWIRE_HAVE_LEARNING
+  if (backend_name_ == "learned")
+    throw s.error("backend",
+                  "'learned' is not available in this build (configured without LibTorch: "
+                  "FTWIRE_WITH_TORCH=OFF)");
+#endif
   // Loaded backend: weight per length ρA·g_world, seen in the base wire frame through the base
   // gripper's orientation (ArmState.base_world when it carries one, else the configured one).
   line_density_kg_m_ = s.number("line_density_kg_m", 0.0, 0.0, 1e3);
@@ -155,7 +173,15 @@ void ShapeService::configure(const config::Config& s) {
   if (auto e = alignment_config_.validate()) throw c.error("max_wait_s", *e);
 
   std::string error;
-  backend_ = estimation::make_backend(backend_name_, nominal_, options_, error);
+#ifdef FTWIRE_HAVE_LEARNING
+  if (backend_name_ == "learned") {
+    options_.point_jacobians = false;  // a network has none (WireShape.point_std stays empty)
+    backend_ = learning::LearnedBackend::load(model_file_, options_, error);
+    if (!backend_) throw s.error("model_file", error);
+    nominal_ = backend_->params();
+  }
+#endif
+  if (!backend_) backend_ = estimation::make_backend(backend_name_, nominal_, options_, error);
   if (!backend_) throw s.error("", error);
   loaded_ = dynamic_cast<estimation::LoadedBackend*>(backend_.get());
   current_params_ = nominal_;

@@ -121,7 +121,8 @@ class ShapeService final : public service::Service {
 
   // Configuration.
   std::string backend_name_ = "analytic";
-  double line_density_kg_m_ = 0.0;                    ///< loaded backend: ρA, kg/m
+  std::string model_file_;          ///< backend 'learned': the model of `ftwire learn train`
+  double line_density_kg_m_ = 0.0;  ///< loaded backend: ρA, kg/m
   geometry::Vec3 gravity_world_{0.0, 0.0, -9.80665};  ///< m/s², world frame
   /// Base wire frame orientation in the world used until an ArmState carries base_world.
   geometry::Mat3 base_R_config_ = geometry::Mat3::Identity();

@@ -85,6 +85,19 @@ if(TARGET ftwire_collision)
   ftwire_add_fuzzer(fuzz_scene SOURCES fuzz_scene.cpp DEPS ftwire::collision)
 endif()
 
+# The CI smoke run (issue 17): run.sh builds the real libFuzzer harnesses with clang++ in their own
+# folder (build/…/fuzz-smoke) and fuzzes each for FTWIRE_FUZZ_SMOKE_SECONDS from its seeds, with a
+# fixed libFuzzer seed so that a CI run is repeatable; a crash fails the test (timeouts and OOMs
+# are counted, kept in fuzz-smoke/fuzz-artifacts/, and do not). Skipped (77) without clang++.
+set(FTWIRE_FUZZ_SMOKE_SECONDS 20 CACHE STRING "fuzz_smoke: seconds per harness (0: no fuzz_smoke test)")
+if(NOT FTWIRE_FUZZ AND FTWIRE_FUZZ_SMOKE_SECONDS GREATER 0)
+  add_test(NAME fuzz_smoke
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh -t ${FTWIRE_FUZZ_SMOKE_SECONDS} -s 1 -j 2
+            -b ${CMAKE_BINARY_DIR}/fuzz-smoke)
+  # The clang build of the harnesses and the libraries they exercise uses both cores.
+  set_tests_properties(fuzz_smoke PROPERTIES LABELS fuzz TIMEOUT 2400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endif()
+
 # Regression through the real executable: bytes that are not UTF-8, then a good line.
 if(TARGET ftwire AND NOT FTWIRE_FUZZ)
   ftwire_add_gtest(cli_json_lines_bytes_test SOURCES cli_json_lines_bytes_test.cpp

@@ -3,34 +3,38 @@
 # own build folder and runs each for a fixed time; prints executions, exec/s, coverage and the
 # crashes found. Needs the Debian packages clang and libclang-rt-14-dev.
 #
-#   tests/fuzz/run.sh [-t SECONDS] [-j JOBS] [-b BUILD_DIR] [HARNESS...]
+#   tests/fuzz/run.sh [-t SECONDS] [-s SEED] [-j JOBS] [-b BUILD_DIR] [HARNESS...]
 #
 # HARNESS: json_lines, config, rdt, samples_csv, recording_csv, calibration, scene (default:
-# all). SECONDS per harness (default 60). BUILD_DIR
-# default build/fuzz. New inputs go to BUILD_DIR/fuzz-work/<harness>/ (the checked-in seeds in
-# tests/fuzz/corpus/<harness>/ are read, never written); a crash, timeout (> 10 s) or OOM leaves
+# all). SECONDS per harness (default 60). SEED: libFuzzer's -seed (default: a random one; ctest
+# fuzz_smoke uses 1). BUILD_DIR default build/fuzz. New inputs go to
+# BUILD_DIR/fuzz-work/<harness>/ (the checked-in seeds in tests/fuzz/corpus/<harness>/ are read,
+# never written); a crash, timeout (> 10 s) or OOM leaves
 # its input in BUILD_DIR/fuzz-artifacts/<harness>/ — minimise it (fuzz_<harness>
 # -minimize_crash=1 FILE), fix the bug and add the input as tests/fuzz/corpus/<harness>/regress-<what>.
-# Exit 1 on a crash; timeouts and OOMs are counted and kept but do not fail the run.
+# Exit 1 on a crash; timeouts and OOMs are counted and kept but do not fail the run; exit 77
+# (skipped) without clang++.
 set -euo pipefail
 
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 secs=60
+seed=()
 jobs=2
 build="$src/build/fuzz"
-while getopts "t:j:b:h" o; do
+while getopts "t:s:j:b:h" o; do
   case $o in
     t) secs=$OPTARG ;;
+    s) seed=(-seed="$OPTARG") ;;
     j) jobs=$OPTARG ;;
     b) build=$OPTARG ;;
-    *) sed -n '2,12p' "$0"; exit 2 ;;
+    *) sed -n '2,16p' "$0"; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] || harnesses=(json_lines config rdt samples_csv recording_csv calibration scene)
 
-command -v clang++ >/dev/null || { echo "run.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)"; exit 2; }
+command -v clang++ >/dev/null || { echo "run.sh: skipped: clang++ not found (apt-get install clang libclang-rt-14-dev)"; exit 77; }
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
   -DFTWIRE_FUZZ=ON -DFTWIRE_WERROR=OFF -DFTWIRE_WITH_TORCH=OFF -DFTWIRE_BUILD_BENCH=OFF \
   -DFTWIRE_LINT_TIDY=OFF >/dev/null
@@ -54,7 +58,7 @@ for h in "${harnesses[@]}"; do
   # report, violated invariant, uncaught exception) ends it.
   "$build/bin/fuzz_$h" "$work" "$src/tests/fuzz/corpus/$h" "${dict[@]}" -fork=1 -ignore_timeouts=1 \
     -ignore_ooms=1 -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
-    -artifact_prefix="$art/" >"$log" 2>&1
+    -artifact_prefix="$art/" "${seed[@]}" >"$log" 2>&1
   rc=$?
   set -e
   last=$(grep -E '^#[0-9]+: cov:' "$log" | tail -1)

@@ -5,3 +5,7 @@ ftwire_add_gtest(shape_service_test SOURCES shape_service_test.cpp
   DEPS ftwire::dds ftwire::estimation ftwire::control ftwire::rod ftwire_test_support LABELS integration TIMEOUT 120)
 target_include_directories(shape_service_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../sensing)
 add_dependencies(shape_service_test ftwire-shape)
+if(TARGET ftwire_learning)  # backend: learned (trains a small model in the test)
+  target_link_libraries(shape_service_test PRIVATE ftwire::learning)
+  target_compile_definitions(shape_service_test PRIVATE FTWIRE_HAVE_LEARNING=1)
+endif()

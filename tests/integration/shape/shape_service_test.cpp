@@ -25,6 +25,13 @@
 #include "ftwire/estimation/loaded_backend.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/geometry/se3.hpp"
+#ifdef FTWIRE_HAVE_LEARNING
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "ftwire/learning/learned_backend.hpp"
+#include "ftwire/learning/model.hpp"
+#endif
 #include "ftwire/rod/forward.hpp"
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/test/domains.hpp"
@@ -463,6 +470,95 @@ TEST_F(ShapeService, LoadedBackendFollowsTheBaseOrientation) {
       },
       10s))
       << service_->stderr_text();
+}
+
+#ifdef FTWIRE_HAVE_LEARNING
+/// A small FC-NN trained here on analytic shapes of published_params() (random a around kA), saved
+/// to `path`; its metadata carries the wire, as `ftwire learn train` writes it.
+void train_small_model(const std::string& path) {
+  learning::TrainingSet data;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  rod::ForwardOptions fo = estimation::AnalyticBackend::to_forward_options(estimation::ShapeOptions{});
+  fo.points = 20;
+  fo.stability = false;
+  while (data.a.size() < 150) {
+    Vec6 a = kA;
+    for (int i = 0; i < 6; ++i) a(i) += 0.2 * std::abs(kA(i)) * n01(rng);
+    const rod::ForwardResult r = rod::forward(published_params(), a, fo);
+    if (!r.ok) continue;
+    data.a.push_back(a);
+    data.shapes.push_back(r.points);
+  }
+  learning::TrainOptions o;
+  o.seed = 1;
+  o.epochs = 40;
+  o.hidden = 32;
+  const rod::WireParams p = published_params();
+  const nlohmann::json meta = {{"wire", {{"c", {p.c(0), p.c(1), p.c(2)}}, {"L", p.L}, {"radius", p.radius}}},
+                               {"physics", {{"backend", "analytic"}}}};
+  learning::TrainReport report;
+  std::string error;
+  const auto model = learning::Model::train(data, o, meta, report, error);
+  ASSERT_TRUE(model) << error;
+  ASSERT_FALSE(model->save(path).has_value());
+}
+
+/// backend: learned: the service publishes the shape of the model file, the same as the
+/// LearnedBackend in this process (100 points resampled from the model's 20), named by kind.
+TEST_F(ShapeService, LearnedBackendPublishesTheModelsShape) {
+  const std::string model_path = temp_dir("shape-learned") + "/fcnn.pt";
+  ASSERT_NO_FATAL_FAILURE(train_small_model(model_path));
+  start_service("  backend: learned\n  model_file: " + model_path +
+                "\n  stability: false\n  monitor: {enabled: false}\n  fusion: {enabled: false}\n");
+  estimation::ShapeOptions so;
+  so.stability = false;
+  std::string error;
+  const auto here = learning::LearnedBackend::load(model_path, so, error);
+  ASSERT_TRUE(here) << error;
+  const auto e = here->estimate(kA);
+  ASSERT_TRUE(e.ok) << e.error;
+  const auto s = roundtrip(kA);
+  ASSERT_TRUE(s.has_value()) << service_->stderr_text();
+  EXPECT_EQ(s->model(), "learned-fcnn");
+  ASSERT_EQ(s->points().size(), e.points.size());
+  double max_err = 0.0;
+  for (std::size_t i = 0; i < e.points.size(); ++i)
+    max_err = std::max(max_err, (dds::from_point(s->points()[i]) - e.points[i]).norm());
+  EXPECT_LT(max_err, 1e-9) << "the same model file, the same shape";
+  EXPECT_TRUE(s->point_std().empty()) << "a network has no point Jacobians";
+  // It learned the wire: its tip is much closer to the analytic one of kA than the analytic tip
+  // of a wrench 20 % off kA is (one training σ), and its length is the model's L.
+  const auto fo = estimation::AnalyticBackend::to_forward_options(so);
+  const rod::ForwardResult r = rod::forward(published_params(), kA, fo);
+  const rod::ForwardResult off = rod::forward(published_params(), 1.2 * kA, fo);
+  ASSERT_TRUE(r.ok && off.ok) << r.error << off.error;
+  const double learned_err = (dds::from_point(s->points().back()) - r.points.back()).norm();
+  const double spread = (off.points.back() - r.points.back()).norm();
+  EXPECT_LT(learned_err, 0.25 * spread)
+      << "tip " << learned_err << " m off; 20 % in a moves it " << spread << " m";
+  EXPECT_NEAR(polyline_length(*s), 0.63, 0.02);
+  EXPECT_NE(service_->stderr_text().find("model " + model_path), std::string::npos)
+      << service_->stderr_text();
+}
+#endif
+
+TEST(ShapeServiceConfig, LearnedBackendNeedsAModelFile) {
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"ftwire-shape:\n  backend: learned\n", "ftwire-shape.model_file"},
+           {"ftwire-shape:\n  model_file: /nowhere.pt\n", "ftwire-shape.model_file"},
+#ifdef FTWIRE_HAVE_LEARNING
+           {"ftwire-shape:\n  backend: learned\n  model_file: /nowhere.pt\n", "ftwire-shape.model_file"},
+#else
+           {"ftwire-shape:\n  backend: learned\n  model_file: /nowhere.pt\n", "ftwire-shape.backend"},
+#endif
+       }) {
+    const std::string path = write_config("shape-learned-bad", text);
+    const auto [rc, err] = run_to_exit({binary("ftwire-shape"), "--config", path});
+    EXPECT_EQ(rc, 2) << text << err;
+    EXPECT_EQ(count_lines(err), 1) << err;
+    EXPECT_NE(err.find("'" + key + "'"), std::string::npos) << err;
+  }
 }
 
 TEST(ShapeServiceConfig, BadConfigIsOneLineNamingTheKeyAndExit2) {
