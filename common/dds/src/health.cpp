@@ -12,11 +12,12 @@
 namespace ftwire::dds {
 
 HealthPublisher::HealthPublisher(std::shared_ptr<Participant> participant, std::string service,
-                                 double rate_hz)
+                                 double rate_hz, double degraded_hold_s)
     : participant_(participant),
       writer_(std::move(participant), topics::kHealth, Role::kHealth),
       service_(std::move(service)),
       period_s_(rate_hz > 0.0 ? 1.0 / rate_hz : 1.0),
+      degraded_hold_s_(degraded_hold_s),
       last_cpu_(cpu_seconds()),
       start_(std::chrono::steady_clock::now()),
       last_report_(start_) {
@@ -32,9 +33,10 @@ void HealthPublisher::set_error(const std::string& e) {
   {
     std::lock_guard lock(mutex_);
     last_error_ = e;
+    last_error_at_ = std::chrono::steady_clock::now();
   }
   HealthState expected = HealthState::kOk;
-  state_.compare_exchange_strong(expected, HealthState::kDegraded);
+  if (state_.compare_exchange_strong(expected, HealthState::kDegraded)) degraded_by_error_.store(true);
 }
 
 void HealthPublisher::publish_now() {
@@ -48,6 +50,13 @@ void HealthPublisher::publish_now() {
   h.service(service_);
   h.host(host_);
   h.pid(static_cast<uint32_t>(getpid()));
+  if (degraded_by_error_.load()) {
+    std::lock_guard lock(mutex_);
+    if (std::chrono::duration<double>(now - last_error_at_).count() >= degraded_hold_s_) {
+      HealthState expected = HealthState::kDegraded;
+      if (state_.compare_exchange_strong(expected, HealthState::kOk)) degraded_by_error_.store(false);
+    }
+  }
   HealthState state = state_.load();
   h.rate_in(static_cast<double>(in - last_in_) / dt);
   h.rate_out(static_cast<double>(out - last_out_) / dt);

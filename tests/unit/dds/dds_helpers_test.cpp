@@ -310,6 +310,35 @@ TEST(RequestLog, ForgetsTheOldestBeyondItsCapacityAndDropsARepeatStillRunning) {
   EXPECT_TRUE(log.admit(Req{"a", 1}, w)) << "forgotten beyond the capacity";
 }
 
+/// An error degrades an ok service for the hold time after the last error, then it is ok again
+/// with the error still named; set_state overrides, and a service set degraded stays so.
+TEST(Health, AnErrorDegradesForTheHoldTimeThenOkAgain) {
+  auto p = make(test::domain::kDdsUnit, "health-hold");
+  HealthPublisher h(p, "unit-test-hold", 1.0, 0.3);
+  h.set_state(HealthState::kOk);
+  h.set_error("transient");
+  EXPECT_EQ(h.state(), HealthState::kDegraded);
+  std::this_thread::sleep_for(100ms);
+  h.publish_now();
+  EXPECT_EQ(h.state(), HealthState::kDegraded) << "within the hold";
+  h.set_error("again");  // restarts the hold
+  std::this_thread::sleep_for(200ms);
+  h.publish_now();
+  EXPECT_EQ(h.state(), HealthState::kDegraded) << "0.2 s after the last error, hold 0.3 s";
+  std::this_thread::sleep_for(200ms);
+  h.publish_now();
+  EXPECT_EQ(h.state(), HealthState::kOk) << "0.4 s after the last error";
+  h.set_state(HealthState::kDegraded);  // degraded for good, by the service
+  std::this_thread::sleep_for(400ms);
+  h.publish_now();
+  EXPECT_EQ(h.state(), HealthState::kDegraded) << "a degraded state set by the service stays";
+  h.set_state(HealthState::kError);
+  h.set_error("while in error");
+  std::this_thread::sleep_for(400ms);
+  h.publish_now();
+  EXPECT_EQ(h.state(), HealthState::kError) << "an error state is not touched";
+}
+
 TEST(Health, PublishesRatesMemoryAndStateAndAFinalStoppingReport) {
   auto p = make(test::domain::kDdsUnit, "health");
   Subscriber<wire_msgs::msg::HealthPubSubType> in(p, topics::kHealth, Role::kHealth);

@@ -26,9 +26,16 @@ enum class HealthState : std::uint8_t { kStarting = 0, kOk = 1, kDegraded = 2, k
 /// it in minutes) leaves the pair without any topic. dds::HandshakeWatch acts on it.
 inline constexpr double kHandshakeStallS = 5.0;
 
+/// An ok service that reports an error (set_error) is degraded for this long (s) after its last
+/// error, then ok again; last_error keeps the text. A service degraded for good says so with
+/// set_state(kDegraded).
+inline constexpr double kDegradedHoldS = 30.0;
+
 class HealthPublisher {
  public:
-  HealthPublisher(std::shared_ptr<Participant> participant, std::string service, double rate_hz = 1.0);
+  /// `degraded_hold_s`: see kDegradedHoldS.
+  HealthPublisher(std::shared_ptr<Participant> participant, std::string service, double rate_hz = 1.0,
+                  double degraded_hold_s = kDegradedHoldS);
   ~HealthPublisher();
   HealthPublisher(const HealthPublisher&) = delete;
   HealthPublisher& operator=(const HealthPublisher&) = delete;
@@ -36,9 +43,13 @@ class HealthPublisher {
   /// Counts one message received / published (thread-safe, lock-free).
   void count_in(std::uint64_t n = 1) { in_.fetch_add(n, std::memory_order_relaxed); }
   void count_out(std::uint64_t n = 1) { out_.fetch_add(n, std::memory_order_relaxed); }
-  void set_state(HealthState s) { state_.store(s); }
+  void set_state(HealthState s) {
+    degraded_by_error_.store(false);
+    state_.store(s);
+  }
   HealthState state() const { return state_.load(); }
-  /// Records the last error (and sets state to degraded if it was ok).
+  /// Records the last error and makes an ok service degraded until degraded_hold_s after the
+  /// last error (checked at each report).
   void set_error(const std::string& e);
   /// Publishes one report now (also called by the thread).
   void publish_now();
@@ -55,6 +66,9 @@ class HealthPublisher {
   std::atomic<std::uint64_t> in_{0};
   std::atomic<std::uint64_t> out_{0};
   std::atomic<HealthState> state_{HealthState::kStarting};
+  std::atomic<bool> degraded_by_error_{false};  ///< degraded by set_error, not by set_state
+  double degraded_hold_s_;
+  std::chrono::steady_clock::time_point last_error_at_;  ///< guarded by mutex_
   std::mutex mutex_;
   std::condition_variable cv_;
   bool stopping_ = false;
