@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ftwire/text/one_line.hpp"
+#include "ftwire/text/utf8.hpp"
 
 namespace ftwire::collision {
 
@@ -61,6 +62,9 @@ class Reader {
 
   std::string text(const YAML::Node& n, const std::string& ctx) const {
     if (!n.IsScalar()) fail(n, ctx + " must be a string");
+    // Names come back in logs, events, markers and to_yaml: printable UTF-8 only.
+    if (!text::is_printable_utf8(n.Scalar()))
+      fail(n, ctx + " must be printable UTF-8 text, got '" + text::one_line(n.Scalar()) + "'");
     return n.Scalar();
   }
 

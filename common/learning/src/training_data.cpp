@@ -8,6 +8,7 @@
 
 #include "ftwire/sensing/calibration_procedure.hpp"
 #include "ftwire/text/csv.hpp"
+#include "ftwire/text/one_line.hpp"
 
 namespace ftwire::learning {
 namespace {
@@ -48,11 +49,12 @@ std::optional<std::string> read_curve_points(const std::string& path,
              std::to_string(header.size()) + " (torn or malformed row)";
     double idx = 0;
     if (!parse_cell(cells[sample->second], idx) || !std::isfinite(idx) || std::floor(idx) != idx)
-      return where + "column 'sample' is not an integer ('" + cells[sample->second] + "')";
+      return where + "column 'sample' is not an integer ('" + text::one_line(cells[sample->second]) + "')";
     std::vector<Vec3> pts(pc.size() / 3);
     for (std::size_t i = 0; i < pc.size(); ++i)
       if (!parse_cell(cells[pc[i]], pts[i / 3](static_cast<int>(i % 3))))
-        return where + "column '" + header[pc[i]] + "' is not a number ('" + cells[pc[i]] + "')";
+        return where + "column '" + text::one_line(header[pc[i]]) + "' is not a number ('" +
+               text::one_line(cells[pc[i]]) + "')";
     out[static_cast<std::int64_t>(idx)] = std::move(pts);
   }
   return std::nullopt;

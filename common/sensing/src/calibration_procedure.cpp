@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ftwire/text/csv.hpp"
+#include "ftwire/text/one_line.hpp"
 
 namespace ftwire::sensing {
 
@@ -78,12 +79,12 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
                     double& v) -> std::optional<std::string> {
     if (c >= cells.size())
       return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": missing column '" +
-             header[c] + "'";
+             text::one_line(header[c]) + "'";
     const std::string& s = cells[c];
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
     if (res.ec != std::errc() || res.ptr != s.data() + s.size())
-      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": column '" + header[c] +
-             "' is not a number ('" + s + "')";
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": column '" +
+             text::one_line(header[c]) + "' is not a number ('" + text::one_line(s) + "')";
     return std::nullopt;
   };
   while (std::getline(f, line)) {
