@@ -44,6 +44,9 @@ cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 
 failed=0
 summary=()
+# Findings of this run only (artifacts of earlier runs stay where they are, not counted again).
+since=$(mktemp)
+trap 'rm -f "$since"' EXIT
 for h in "${harnesses[@]}"; do
   work="$build/fuzz-work/$h"
   art="$build/fuzz-artifacts/$h"
@@ -67,8 +70,8 @@ for h in "${harnesses[@]}"; do
   cov=$(grep -Eo 'cov: [0-9]+ ft: [0-9]+' <<<"$last")
   ott=$(grep -Eo 'oom/timeout/crash: [0-9/]+' <<<"$last")
   took=$(sed -n 's/^INFO: exiting: .* time: //p' "$log" | tail -1)
-  crashes=$(find "$art" -type f -name 'crash-*' | wc -l)
-  slow=$(find "$art" -type f \( -name 'timeout-*' -o -name 'oom-*' -o -name 'slow-unit-*' \) | wc -l)
+  crashes=$(find "$art" -type f -name 'crash-*' -newer "$since" | wc -l)
+  slow=$(find "$art" -type f \( -name 'timeout-*' -o -name 'oom-*' -o -name 'slow-unit-*' \) -newer "$since" | wc -l)
   line="fuzz_$h: rc $rc, ${took:-?} wall, ${execs:-?} execs, last ${rate:-?} exec/s, ${cov:-cov ?} (fork-mode counts), ${ott:-}, corpus $(find "$work" -type f | wc -l) files, crashes $crashes, timeouts/ooms $slow"
   summary+=("$line")
   if [ "$rc" -ne 0 ] || [ "$crashes" -gt 0 ]; then

@@ -48,14 +48,15 @@ std::optional<std::string> read_curve_points(const std::string& path,
       return where + std::to_string(cells.size()) + " columns, the header has " +
              std::to_string(header.size()) + " (torn or malformed row)";
     double idx = 0;
-    if (!parse_cell(cells[sample->second], idx) || !std::isfinite(idx) || std::floor(idx) != idx)
+    const auto index = parse_cell(cells[sample->second], idx) ? text::exact_integer(idx) : std::nullopt;
+    if (!index)
       return where + "column 'sample' is not an integer ('" + text::one_line(cells[sample->second]) + "')";
     std::vector<Vec3> pts(pc.size() / 3);
     for (std::size_t i = 0; i < pc.size(); ++i)
       if (!parse_cell(cells[pc[i]], pts[i / 3](static_cast<int>(i % 3))))
         return where + "column '" + text::one_line(header[pc[i]]) + "' is not a number ('" +
                text::one_line(cells[pc[i]]) + "')";
-    out[static_cast<std::int64_t>(idx)] = std::move(pts);
+    out[*index] = std::move(pts);
   }
   return std::nullopt;
 }

@@ -113,7 +113,12 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
     if (sample_col != col.end()) {
       double idx = 0;
       if (auto e = number(cells, sample_col->second, idx)) return e;
-      rec.index = static_cast<std::int64_t>(idx);
+      const auto index = text::exact_integer(idx);
+      if (!index)
+        return "calibration csv '" + path + "' line " + std::to_string(lineno) +
+               ": column 'sample' is not an integer index ('" + text::one_line(cells[sample_col->second]) +
+               "')";
+      rec.index = *index;
     }
     if (flags_col != col.end()) {
       double fl = 0;

@@ -1,5 +1,7 @@
 #include "ftwire/text/csv.hpp"
 
+#include <cmath>
+
 namespace ftwire::text {
 
 std::vector<std::string> split_csv_row(std::string_view line) {
@@ -41,6 +43,11 @@ std::vector<std::array<std::size_t, 3>> indexed_xyz_columns(const std::map<std::
     }
     out.push_back(c);
   }
+}
+
+std::optional<std::int64_t> exact_integer(double v) {
+  if (!(std::abs(v) <= 9007199254740992.0) || std::floor(v) != v) return std::nullopt;
+  return static_cast<std::int64_t>(v);
 }
 
 }  // namespace ftwire::text

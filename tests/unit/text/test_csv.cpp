@@ -2,6 +2,8 @@
 /// column lookup (markers m<k>_*, curve points p<k>_*).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ftwire/text/csv.hpp"
 
 namespace ftwire::text {
@@ -33,6 +35,17 @@ TEST(IndexedXyzColumns, InOrderUpToTheFirstIncompleteTriple) {
 TEST(IndexedXyzColumns, AGapEndsTheList) {
   const auto col = csv_columns(split_csv_row("m0_x,m0_y,m0_z,m2_x,m2_y,m2_z"));
   EXPECT_EQ(indexed_xyz_columns(col, "m").size(), 1u) << "m1 missing: m2 is not reached";
+}
+
+TEST(ExactInteger, IntegralAndWithinTwoToThe53) {
+  EXPECT_EQ(exact_integer(0.0), 0);
+  EXPECT_EQ(exact_integer(-17.0), -17);
+  EXPECT_EQ(exact_integer(9007199254740992.0), 9007199254740992LL);
+  EXPECT_FALSE(exact_integer(2.5));
+  EXPECT_FALSE(exact_integer(1e30)) << "a cast to int64 would be undefined";
+  EXPECT_FALSE(exact_integer(-1e19));
+  EXPECT_FALSE(exact_integer(std::nan("")));
+  EXPECT_FALSE(exact_integer(HUGE_VAL));
 }
 
 }  // namespace

@@ -4,7 +4,9 @@
 /// m<k>_x, m<k>_y, m<k>_z; curve points p<k>_…), so that every reader agrees on both.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,5 +25,9 @@ std::map<std::string, std::size_t> csv_columns(const std::vector<std::string>& h
 /// whose three columns are not all present.
 std::vector<std::array<std::size_t, 3>> indexed_xyz_columns(const std::map<std::string, std::size_t>& columns,
                                                             std::string_view prefix);
+
+/// `v` as an integer index (a `sample` column) when it is integral and a double holds it exactly
+/// (|v| ≤ 2^53); nothing otherwise (NaN, ±inf, 2.5, 1e30: casting those is undefined behaviour).
+std::optional<std::int64_t> exact_integer(double v);
 
 }  // namespace ftwire::text
