@@ -31,12 +31,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto& r = records[i];
-    FTWIRE_FUZZ_CHECK(r.raw.allFinite(), "non-finite wrench accepted in record " + std::to_string(i));
+    FTWIRE_FUZZ_CHECK(!r.raw.array().isInf().any(),
+                      "infinite wrench accepted in record " + std::to_string(i));
     FTWIRE_FUZZ_CHECK(r.markers.size() == records.front().markers.size(),
                       "marker count differs in record " + std::to_string(i));
     for (const auto& m : r.markers)
-      FTWIRE_FUZZ_CHECK(m.allFinite() || m.hasNaN(),
-                        "infinite marker accepted in record " + std::to_string(i));
+      FTWIRE_FUZZ_CHECK(!m.array().isInf().any(), "infinite marker accepted in record " + std::to_string(i));
   }
   return 0;
 }

@@ -85,6 +85,10 @@ std::optional<std::string> read_calibration_csv(const std::string& path,
     if (res.ec != std::errc() || res.ptr != s.data() + s.size())
       return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": column '" +
              text::one_line(header[c]) + "' is not a number ('" + text::one_line(s) + "')";
+    // NaN is a missing value (a marker out of view, a wrench not yet received); inf is garbage.
+    if (std::isinf(v))
+      return "calibration csv '" + path + "' line " + std::to_string(lineno) + ": column '" +
+             text::one_line(header[c]) + "' is infinite ('" + text::one_line(s) + "')";
     return std::nullopt;
   };
   while (std::getline(f, line)) {

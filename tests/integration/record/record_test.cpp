@@ -221,19 +221,26 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
     t_prev = ts;
     // Every column present: only the markers beyond those visible are NaN (from the first row:
     // the recorder waits for every stream on the bus).
+    // A row whose wire state is flagged (sensing's stale heartbeat carries a NaN wrench, and no
+    // shape follows it) is recorded as it was on the bus and counted below.
     const double visible = t.at(i, "markers_visible");
+    const bool valid_state =
+        estimation::wire_flags::is_valid(static_cast<std::uint32_t>(t.at(i, "state_flags")));
     for (const auto& [name, c] : t.col) {
-      if (std::isfinite(t.rows[i][c])) continue;
+      if (std::isfinite(t.rows[i][c]) || !valid_state) continue;
       EXPECT_TRUE(occluded_marker_column(name, visible)) << "row " << i << ": " << name << " is NaN";
     }
-    if (!estimation::wire_flags::is_valid(static_cast<std::uint32_t>(t.at(i, "state_flags")))) ++invalid_rows;
+    if (!valid_state) ++invalid_rows;
     EXPECT_EQ(recs[i].state_flags, static_cast<std::uint32_t>(t.at(i, "state_flags")));
     // The wire state it carries, by seq: the same numbers.
     const auto seq = static_cast<std::uint64_t>(t.at(i, "state_seq"));
     if (auto it = states.find(seq); it != states.end()) {
       ++state_hits;
       const char* names[6] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
-      for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(t.at(i, names[k]), it->second.a()[k]) << "row " << i;
+      for (std::size_t k = 0; k < 6; ++k) {
+        const double got = t.at(i, names[k]), sent = it->second.a()[k];
+        EXPECT_TRUE(got == sent || (std::isnan(got) && std::isnan(sent))) << "row " << i << " " << names[k];
+      }
       EXPECT_EQ(t.at(i, "state_flags"), it->second.flags());
     }
     EXPECT_LE(ts - t.at(i, "state_t_s"), 0.5) << "row " << i << ": a stale wrench";
@@ -293,6 +300,7 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
       ASSERT_EQ(sit->second.point_std().size(), sit->second.points().size());
       EXPECT_EQ(t.at(i, "s50_std"), sit->second.point_std()[50]);
     }
+    if (!valid_state) continue;  // counted in invalid_rows
     EXPECT_EQ(t.at(i, "s0_x"), 0.0);
     EXPECT_GT(t.at(i, "s99_std"), t.at(i, "s10_std")) << "row " << i;  // surer near the base
   }

@@ -55,7 +55,8 @@ PairBuildResult build_calibration_pairs(const std::vector<CalibrationRecord>& re
 /// `tau_x,tau_y,tau_z,f_x,f_y,f_z` and `m<k>_x,m<k>_y,m<k>_z` columns (other columns ignored,
 /// optional `sample` column used as index, optional `state_flags` into state_flags). Every row must have the
 /// header's column count and end with a line end (a torn row, e.g. the last one of a recorder killed while
-/// writing it, is refused). Returns a one-line error (file, line, column).
+/// writing it, is refused); a cell may be NaN (missing), never infinite. Returns a one-line error (file,
+/// line, column).
 std::optional<std::string> read_calibration_csv(const std::string& path, std::vector<CalibrationRecord>& out);
 
 }  // namespace ftwire::sensing
