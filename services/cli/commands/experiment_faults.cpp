@@ -358,11 +358,21 @@ bool FaultExperiment::check_recovery(system::System& sys, Case& c, const control
     ok = true;
     what << "restarted";
   }
-  // The arm resumes on a new request.
+  // The arm resumes on a new request; one more if the first ends without reaching the start
+  // (a restarted service's streams may not yet be matched by ftwire-arm: the first request then
+  // stops `stale`), with the first one's end in the record.
   sys.wait_for_arm();
-  const auto go = go_to(sys, next.start, 0.15, 40);
+  auto go = go_to(sys, next.start, 0.15, 40);
+  std::string first_end;
+  if (!go.reached) {
+    first_end = go.reason;
+    sys.sleep_checked(1000ms);
+    sys.wait_for_arm();
+    go = go_to(sys, next.start, 0.15, 40);
+  }
   c.resume_error = go.error;
   what << "; arm " << (go.reached ? "resumed: reached the next start" : "did not resume: " + go.reason);
+  if (!first_end.empty()) what << " (second request; the first ended: " << first_end << ")";
   c.recovery = what.str();
   return ok && go.reached;
 }
@@ -491,6 +501,15 @@ void FaultExperiment::run_case(system::System& sys, Case& c, const control::Expe
     if (!(c.status_state == "SUCCEEDED" || ended_by_us || clear_stop))
       c.failures.push_back("the task neither went on without " + c.service +
                            " nor ended with a reason: " + c.status_state + " " + c.status_reason);
+  }
+  if (!c.killed) {
+    // Nothing to restart: the arm goes to the next start so that the next case can run.
+    sys.wait_for_arm();
+    const auto go = go_to(sys, next.start, 0.15, 40);
+    c.recovery = go.reached ? "not killed; arm reached the next start"
+                            : "not killed; arm did not reach the next start: " + go.reason;
+    sys.say(c.service + ": " + c.recovery);
+    return;
   }
   c.recovered = check_recovery(sys, c, next);
   sys.say(c.service + " restarted: " + c.recovery);
