@@ -40,6 +40,8 @@ void HealthPublisher::set_error(const std::string& e) {
 }
 
 void HealthPublisher::publish_now() {
+  // From the thread and from callers alike: last_report_, last_in_, … belong to one report at a time.
+  std::lock_guard report(report_mutex_);
   const auto now = std::chrono::steady_clock::now();
   const double dt = std::max(1e-6, std::chrono::duration<double>(now - last_report_).count());
   const std::uint64_t in = in_.load();

@@ -51,7 +51,7 @@ class HealthPublisher {
   /// Records the last error and makes an ok service degraded until degraded_hold_s after the
   /// last error (checked at each report).
   void set_error(const std::string& e);
-  /// Publishes one report now (also called by the thread).
+  /// Publishes one report now (also called by the thread; safe from any thread).
   void publish_now();
   /// Stops the thread after one last report with state kStopping.
   void stop();
@@ -70,6 +70,7 @@ class HealthPublisher {
   double degraded_hold_s_;
   std::chrono::steady_clock::time_point last_error_at_;  ///< guarded by mutex_
   std::mutex mutex_;
+  std::mutex report_mutex_;  ///< one publish_now at a time (the thread's and a caller's)
   std::condition_variable cv_;
   bool stopping_ = false;
   std::string last_error_;
