@@ -157,6 +157,7 @@ void ArmService::on_wire_state(const wire_msgs::msg::WireState& m) {
   const bool valid = estimation::wire_flags::is_valid(m.flags()) && a.allFinite();
   {
     std::lock_guard lock(mutex_);
+    wire_heard_ = true;
     gate_.wire_state(a, valid, steady_ns());
   }
   cv_.notify_all();
@@ -276,7 +277,15 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
     }
     if (event_) return *event_;
     if (auto f = gate_.feedback()) return *f;
-    if (gate_.stale(now)) {
+    // A freshly started arm (its WireState reader not matched yet) waits for the stream like it
+    // waits for ArmState; nothing moves before the first feedback.
+    if (!wire_heard_ && gate_.stale(now) && now - t0 > start_ns) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "no wire state received within %.2f s of the request (start_timeout)",
+                    cfg_.start_timeout_s);
+      return Verdict{StopReason::kStale, buf};
+    }
+    if (wire_heard_ && gate_.stale(now)) {
       char buf[128];
       std::snprintf(buf, sizeof buf, "no valid wire state for %.2f s (timeout %.2f s)",
                     gate_.monitor().age_s(now), cfg_.stale_timeout_s);

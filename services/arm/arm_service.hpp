@@ -86,6 +86,9 @@ class ArmService : public service::Service {
   std::optional<control::BiasTracker> bias_;  ///< worker only: the sensor's drift, across tasks
   rod::WireParams params_;
   std::optional<std::int64_t> last_arm_ns_;
+  /// Any WireState (valid or not) received since this process started: until the first one, a
+  /// task waits up to start_timeout for its feedback stream to match instead of stale_timeout.
+  bool wire_heard_ = false;
   std::uint64_t next_command_id_ = 1;
   std::optional<std::uint64_t> last_sent_id_;  ///< worker only
 

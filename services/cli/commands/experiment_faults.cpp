@@ -3,7 +3,8 @@
 /// the robot, arm noise on). For each service but the simulator and each task kind (GOTO, and
 /// TRACK along the straight line of a start/goal pair), the service is SIGKILLed in the middle
 /// of a task — right after the arm started executing a step — then restarted, and the arm is
-/// sent to the next pair's start (the arm must resume on a new request).
+/// sent to the next pair's start (the arm must resume on a new request; when the straight way
+/// there is predicted unstable, along a stable path planned by ftwire-plan).
 ///
 ///   ftwire experiment faults [--seeds N] [--seed S] [--out DIR] [--services a,b] [--tasks goto,track]
 ///                            [--quick] [--max-hold-ms 100] [--arm-config "key: value, …"] [--no-gate]
@@ -119,7 +120,10 @@ class Observer {
     commands_.push_back({steady_ns(), c.request_id(), c.hold()});
   }
   void wire_state(const wire_msgs::msg::WireState& s) {
-    if (estimation::wire_flags::is_valid(s.flags())) last_valid_wire_ns_ = steady_ns();
+    if (!estimation::wire_flags::is_valid(s.flags())) return;
+    last_valid_wire_ns_ = steady_ns();
+    std::lock_guard lock(mutex_);
+    last_a_ = dds::from_array(s.a());
   }
   void shape() { ++shapes_; }
   void clear() {
@@ -136,12 +140,18 @@ class Observer {
     return commands_;
   }
   [[nodiscard]] std::int64_t last_valid_wire_ns() const { return last_valid_wire_ns_; }
+  /// The newest valid wire state a (base wire frame, N·m and N), NaN before the first.
+  Vec6 last_valid_a() {
+    std::lock_guard lock(mutex_);
+    return last_a_;
+  }
   [[nodiscard]] std::uint64_t shapes() const { return shapes_; }
 
  private:
   std::mutex mutex_;
   std::vector<ArmSample> arm_;
   std::vector<CommandSample> commands_;
+  Vec6 last_a_ = Vec6::Constant(NAN);
   std::atomic<std::int64_t> last_valid_wire_ns_{0};
   std::atomic<std::uint64_t> shapes_{0};
 };
@@ -226,6 +236,7 @@ class FaultExperiment {
   void analyse(Case& c, std::int64_t t_kill, std::int64_t t_feedback_stop, std::uint64_t executing_id);
   bool check_recovery(system::System& sys, Case& c, const control::ExperimentPair& next);
   system::TaskResult go_to(system::System& sys, const Vec6& a, double tolerance, int max_steps);
+  system::TaskResult resume(system::System& sys, const Vec6& start, std::uint64_t seed, std::string* how);
 
   FaultOptions opt_;
   Observer obs_;
@@ -255,6 +266,50 @@ system::TaskResult FaultExperiment::go_to(system::System& sys, const Vec6& a, do
     if (heard) break;
   }
   return r;
+}
+
+/// Brings the arm to the next case's start: a GOTO. When ftwire-arm refuses its straight way as
+/// predicted unstable (the kill left the wire where the line in a-space to the start crosses
+/// the stability boundary), ftwire-plan plans a stable path from the observed state and the arm
+/// tracks it. Any other first end (e.g. a stream of a restarted service not matched yet) gets one
+/// more GOTO. `how` says what was done, with the first request's end.
+system::TaskResult FaultExperiment::resume(system::System& sys, const Vec6& start, std::uint64_t seed,
+                                           std::string* how) {
+  sys.wait_for_arm();
+  auto go = go_to(sys, start, 0.15, 40);
+  if (go.reached) return go;
+  const std::string first_end = go.reason;
+  sys.sleep_checked(1000ms);
+  sys.wait_for_arm();
+  if (first_end.rfind("unstable", 0) != 0) {
+    go = go_to(sys, start, 0.15, 40);
+    *how = "second request; the first ended: " + first_end;
+    return go;
+  }
+  wire_msgs::msg::PlanRequest req;
+  req.start(dds::to_array(obs_.last_valid_a()));
+  req.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH);
+  req.goal_wrench(dds::to_array(start));
+  req.use_latched_scene(false);
+  req.time_limit(2.0);
+  req.waypoints(8);
+  req.seed(seed);
+  const auto plan = sys.plan(req, 30.0);
+  if (!plan || !plan->success()) {
+    go.reached = false;
+    go.reason = "no stable path: " + (plan ? plan->reason() : std::string("no answer from ftwire-plan"));
+    *how = "direct way " + first_end;
+    return go;
+  }
+  wire_msgs::msg::TaskRequest track;
+  track.kind(C::TRACK);
+  track.path(plan->waypoints());
+  track.goal_wrench(plan->waypoints().back().a());
+  track.tolerance(0.15);
+  go = sys.run_task(track, 120.0);
+  *how = "tracked a planned stable path of " + std::to_string(plan->waypoints().size()) +
+         " waypoints; the direct way was " + first_end;
+  return go;
 }
 
 void FaultExperiment::analyse(Case& c, std::int64_t t_kill, std::int64_t t_feedback_stop,
@@ -358,21 +413,11 @@ bool FaultExperiment::check_recovery(system::System& sys, Case& c, const control
     ok = true;
     what << "restarted";
   }
-  // The arm resumes on a new request; one more if the first ends without reaching the start
-  // (a restarted service's streams may not yet be matched by ftwire-arm: the first request then
-  // stops `stale`), with the first one's end in the record.
-  sys.wait_for_arm();
-  auto go = go_to(sys, next.start, 0.15, 40);
-  std::string first_end;
-  if (!go.reached) {
-    first_end = go.reason;
-    sys.sleep_checked(1000ms);
-    sys.wait_for_arm();
-    go = go_to(sys, next.start, 0.15, 40);
-  }
+  std::string how;
+  const auto go = resume(sys, next.start, c.seed, &how);
   c.resume_error = go.error;
   what << "; arm " << (go.reached ? "resumed: reached the next start" : "did not resume: " + go.reason);
-  if (!first_end.empty()) what << " (second request; the first ended: " << first_end << ")";
+  if (!how.empty()) what << " (" << how << ")";
   c.recovery = what.str();
   return ok && go.reached;
 }
@@ -504,10 +549,11 @@ void FaultExperiment::run_case(system::System& sys, Case& c, const control::Expe
   }
   if (!c.killed) {
     // Nothing to restart: the arm goes to the next start so that the next case can run.
-    sys.wait_for_arm();
-    const auto go = go_to(sys, next.start, 0.15, 40);
+    std::string how;
+    const auto go = resume(sys, next.start, c.seed, &how);
     c.recovery = go.reached ? "not killed; arm reached the next start"
                             : "not killed; arm did not reach the next start: " + go.reason;
+    if (!how.empty()) c.recovery += " (" + how + ")";
     sys.say(c.service + ": " + c.recovery);
     return;
   }

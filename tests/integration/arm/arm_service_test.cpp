@@ -49,13 +49,16 @@ const Vec6 kGoal = from_hat(-0.5, 0.5, 0.5, -2.0, 4.0, 1.0);  // straight line f
 /// The simulator: executes a command after `motion` (moving = true meanwhile), the wire follows
 /// by shooting from the previous equilibrium. WireState at 100 Hz, ArmState at 50 Hz. With an
 /// active `load` the wire is the gravity-loaded rod, and ArmState carries the base gripper's
-/// world orientation (identity: g_base = g_world) when `report_base` is set.
+/// world orientation (identity: g_base = g_world) when `report_base` is set. With `wire_on`
+/// false no WireState is published until publish_wire(true).
 class Sim {
  public:
-  explicit Sim(std::shared_ptr<dds::Participant> p, control::Loading load = {}, bool report_base = false)
+  explicit Sim(std::shared_ptr<dds::Participant> p, control::Loading load = {}, bool report_base = false,
+               bool wire_on = true)
       : load_(load),
         report_base_(report_base),
         a_(kStart),
+        wire_on_(wire_on),
         arm_(p, dds::topics::kArmState, dds::Role::kSensorStream),
         wire_(p, dds::topics::kWireState, dds::Role::kSensorStream),
         events_(p, dds::topics::kEvents, dds::Role::kReliable),
@@ -229,9 +232,9 @@ std::string write_config(const std::string& arm_section) {
 /// The service, the simulator and a client, all matched.
 struct Rig {
   explicit Rig(const std::string& arm_section = "  stale_timeout: 0.5\n", control::Loading load = {},
-               bool report_base = false)
+               bool report_base = false, bool wire_on = true)
       : p(participant()),
-        sim(p, load, report_base),
+        sim(p, load, report_base, wire_on),
         arm({binary("ftwire-arm"), "--config", write_config(arm_section)}),
         client(p, dds::topics::kTaskRequest, dds::topics::kTaskStatus, "arm-test", dds::Role::kCommand) {}
   /// Our endpoints matched ftwire-arm's, and a moment for its side to match ours (its status
@@ -392,6 +395,42 @@ TEST(ArmService, StaleWireStateStops) {
   const double after = static_cast<double>(end_ns - cut_ns.load()) * 1e-9;
   EXPECT_GT(after, 0.3);
   EXPECT_LT(after, 2.0) << "stopped within the timeout plus latency";
+}
+
+TEST(ArmService, FreshStartWaitsForTheFirstWireState) {
+  // ftwire-arm has never received a WireState (just restarted, its reader not matched yet): a
+  // request waits for the stream up to start_timeout instead of stopping stale after 0.3 s.
+  {
+    Rig rig("  stale_timeout: 0.3\n  start_timeout: 5\n", {}, false, false);
+    ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+    std::thread later([&] {
+      std::this_thread::sleep_for(1500ms);
+      rig.sim.publish_wire(true);
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto done = run(rig.client, goto_request(kGoal));
+    later.join();
+    ASSERT_TRUE(done) << rig.arm.stderr_text();
+    EXPECT_EQ(done->state(), S::SUCCEEDED) << done->reason();
+    EXPECT_GT(std::chrono::steady_clock::now() - t0, 1400ms) << "it cannot have started before the stream";
+  }
+  // No WireState at all: STOPPED stale once start_timeout has passed, and nothing moved.
+  {
+    Rig rig("  stale_timeout: 0.3\n  start_timeout: 1.2\n", {}, false, false);
+    ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+    const Pose b0 = rig.sim.b();
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto done = run(rig.client, goto_request(kGoal));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(done) << rig.arm.stderr_text();
+    EXPECT_EQ(done->state(), S::STOPPED);
+    EXPECT_NE(done->reason().find("stale: no wire state received within 1.20 s"), std::string::npos)
+        << done->reason();
+    EXPECT_GT(seconds, 1.1);
+    EXPECT_LT(seconds, 4.0);
+    EXPECT_LE(rig.sim.commands(), 1) << "at most the stop's hold was sent";
+    EXPECT_TRUE(rig.sim.b().isApprox(b0, 1e-12)) << "nothing moved";
+  }
 }
 
 TEST(ArmService, StopRequestHaltsAtOnce) {
