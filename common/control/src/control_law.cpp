@@ -30,6 +30,7 @@ Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_ta
   }
   s.jacobian = fr.jacobian;
   s.model_pose = fr.tip;
+  s.measured_a = a_meas;
   const Vec6 da = a_target - a_meas;
   s.raw_twist = gain * (fr.jacobian * da);
   if (!s.raw_twist.allFinite()) {

@@ -72,6 +72,8 @@ Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Pr
   if (!fr.ok) return {StopReason::kUnstable, "model fails at the predicted state: " + fr.error};
   if (fr.singular) return {StopReason::kUnstable, "predicted state is in the singular set"};
   if (!fr.stable) {
+    const ModelPoint now = evaluate_model(p, load, step.measured_a, true, true);
+    if (now.ok && !now.singular && !now.stable && fr.conjugate_t > now.conjugate_t) return {};
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)", fr.conjugate_t,

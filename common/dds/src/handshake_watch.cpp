@@ -17,7 +17,9 @@ std::ptrdiff_t HandshakeWatch::place(const std::string& name) const {
 
 bool HandshakeWatch::complete(Clock::time_point now) {
   const auto known = static_cast<std::ptrdiff_t>(services_.size());
-  const std::size_t expected = services_.size() - 1 + (observer_.empty() ? 0 : 1);
+  // Each service must count the others and the observer (no services: vacuously complete).
+  const std::size_t others = services_.empty() ? 0 : services_.size() - 1;
+  const std::size_t expected = others + (observer_.empty() ? 0 : 1);
   bool done = true;
   stall_.reset();
   std::map<std::pair<std::string, std::string>, Clock::time_point> still;

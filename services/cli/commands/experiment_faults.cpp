@@ -8,6 +8,7 @@
 ///
 ///   ftwire experiment faults [--seeds N] [--seed S] [--out DIR] [--services a,b] [--tasks goto,track]
 ///                            [--quick] [--max-hold-ms 100] [--arm-config "key: value, …"] [--no-gate]
+///                            [--resume goto|plan]
 ///
 /// Measured from the simulator's side (ArmState at 100 Hz, receive times on one steady clock):
 ///  - kill→hold: from the kill to the first ArmState after which the gripper never moves again
@@ -87,6 +88,9 @@ struct FaultOptions {
   int poses = 8;  ///< identification poses
   std::string arm_config;  ///< extra `ftwire-arm:` keys (e.g. a broken variant: "feedback_deadline: 0")
   bool no_gate = false;
+  /// How the arm goes to the next start: `goto` (a GOTO; a planned path only when its straight
+  /// way is predicted unstable) or `plan` (always a planned path, tracked).
+  std::string resume = "goto";
 };
 
 /// What the experiment sees of the robot: ArmState and GripperCommand as they arrive.
@@ -236,6 +240,8 @@ class FaultExperiment {
   void analyse(Case& c, std::int64_t t_kill, std::int64_t t_feedback_stop, std::uint64_t executing_id);
   bool check_recovery(system::System& sys, Case& c, const control::ExperimentPair& next);
   system::TaskResult go_to(system::System& sys, const Vec6& a, double tolerance, int max_steps);
+  /// Runs a task request to its end, sent again while a restarted ftwire-arm has not heard it.
+  system::TaskResult request(system::System& sys, const wire_msgs::msg::TaskRequest& req);
   system::TaskResult resume(system::System& sys, const Vec6& start, std::uint64_t seed, std::string* how);
 
   FaultOptions opt_;
@@ -253,6 +259,10 @@ system::TaskResult FaultExperiment::go_to(system::System& sys, const Vec6& a, do
   go.goal_wrench(dds::to_array(a));
   go.tolerance(tolerance);
   go.max_steps(static_cast<std::uint32_t>(max_steps));
+  return request(sys, go);
+}
+
+system::TaskResult FaultExperiment::request(system::System& sys, const wire_msgs::msg::TaskRequest& req) {
   // A request published before a restarted ftwire-arm's reader matched is lost (commands are
   // volatile), and the writer stays matched to the dead reader until its lease ends: send again
   // when no status came within 3 s.
@@ -261,7 +271,7 @@ system::TaskResult FaultExperiment::go_to(system::System& sys, const Vec6& a, do
     bool heard = false;
     const auto t = std::chrono::steady_clock::now();
     r = sys.wait_task(
-        sys.send_task(go), 120.0, [&](const wire_msgs::msg::TaskStatus&) { heard = true; },
+        sys.send_task(req), 120.0, [&](const wire_msgs::msg::TaskStatus&) { heard = true; },
         [&] { return !heard && std::chrono::steady_clock::now() - t > 3s; });
     if (heard) break;
   }
@@ -276,12 +286,16 @@ system::TaskResult FaultExperiment::go_to(system::System& sys, const Vec6& a, do
 system::TaskResult FaultExperiment::resume(system::System& sys, const Vec6& start, std::uint64_t seed,
                                            std::string* how) {
   sys.wait_for_arm();
-  auto go = go_to(sys, start, 0.15, 40);
-  if (go.reached) return go;
-  const std::string first_end = go.reason;
-  sys.sleep_checked(1000ms);
-  sys.wait_for_arm();
-  if (first_end.rfind("unstable", 0) != 0) {
+  system::TaskResult go;
+  std::string first_end = "not tried (--resume plan)";
+  if (opt_.resume == "goto") {
+    go = go_to(sys, start, 0.15, 40);
+    if (go.reached) return go;
+    first_end = go.reason;
+    sys.sleep_checked(1000ms);
+    sys.wait_for_arm();
+  }
+  if (opt_.resume == "goto" && first_end.rfind("unstable", 0) != 0) {
     go = go_to(sys, start, 0.15, 40);
     *how = "second request; the first ended: " + first_end;
     return go;
@@ -306,7 +320,7 @@ system::TaskResult FaultExperiment::resume(system::System& sys, const Vec6& star
   track.path(plan->waypoints());
   track.goal_wrench(plan->waypoints().back().a());
   track.tolerance(0.15);
-  go = sys.run_task(track, 120.0);
+  go = request(sys, track);
   *how = "tracked a planned stable path of " + std::to_string(plan->waypoints().size()) +
          " waypoints; the direct way was " + first_end;
   return go;
@@ -753,6 +767,9 @@ FTWIRE_EXPERIMENT("faults", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--arm-config", o->arm_config,
                  "extra ftwire-arm keys, YAML flow items (a broken variant: \"feedback_deadline: 0\")");
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every case ran (targets not checked)");
+  app.add_option("--resume", o->resume,
+                 "to the next start: goto (a planned path when its straight way is unstable) or plan (always)")
+      ->check(CLI::IsMember({"goto", "plan"}));
   return [o] { return FaultExperiment(*o).run(); };
 });
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "ftwire/control/driver.hpp"
+#include "ftwire/control/forward_model.hpp"
 #include "ftwire/control/runner.hpp"
 #include "ftwire/geometry/se3.hpp"
 #include "ftwire/rod/forward.hpp"
@@ -326,6 +327,62 @@ TEST(TaskController, StopsBeforeAStepIntoABuckledConfiguration) {
   const auto out = run_task(ctl, plant, task);
   EXPECT_NE(out.reason, StopReason::kUnstable);
   EXPECT_FALSE(out.succeeded());
+}
+
+TEST(TaskController, RecoversFromARestingStateTheModelCallsUnstable) {
+  // The real wire (a stiffer plant) rests stably in a state the controller's model calls
+  // unstable, as after a fault left the arm where the model is wrong. Steps that move the model's
+  // conjugate point away from the base are the way back: the task to a stable goal succeeds. A
+  // goal deeper in is refused at the first step.
+  auto state = [](double f1) { return from_hat(0.0, 0.3, 0.0, f1, 0.5, 0.0); };
+  double f_unstable = 0.0;
+  for (double sign : {-1.0, 1.0}) {
+    for (double f = 0.0; f <= 80.0 && f_unstable == 0.0; f += 0.5) {
+      if (!stable_state(kWire, state(sign * f))) f_unstable = sign * f;
+    }
+    if (f_unstable != 0.0) break;
+  }
+  ASSERT_NE(f_unstable, 0.0) << "no buckled configuration found";
+  const double dir = f_unstable > 0 ? 1.0 : -1.0;
+  const Vec6 resting = state(f_unstable + dir * 4.0);
+  const Vec6 deeper = state(f_unstable + dir * 12.0);
+  const Vec6 stable_goal = state(f_unstable - dir * 8.0);
+  rod::WireParams truth = kWire;
+  for (const double k : {1.3, 1.6, 2.0, 2.5, 3.0}) {
+    truth.c = kWire.c * k;
+    if (stable_state(truth, resting)) break;
+  }
+  ASSERT_TRUE(stable_state(truth, resting)) << "no stiffer plant holds the resting state";
+  const auto conjugate = [](const Vec6& a) {
+    const ModelPoint m = evaluate_model(kWire, {}, a, true, true);
+    EXPECT_TRUE(m.ok) << m.error;
+    return m.stable ? INFINITY : m.conjugate_t;
+  };
+  ASSERT_TRUE(std::isfinite(conjugate(resting)));
+  ASSERT_LT(conjugate(deeper), conjugate(resting)) << "deeper in: the conjugate point nearer the base";
+  ASSERT_FALSE(std::isfinite(conjugate(stable_goal)));
+  for (const Prediction how : {Prediction::kLinear, Prediction::kShoot}) {
+    ControllerConfig cfg;
+    cfg.prediction = how;
+    {
+      ExactModelPlant plant(truth, resting);
+      TaskController ctl(kWire, cfg);
+      TaskSpec task;
+      task.goal = stable_goal;
+      const auto out = run_task(ctl, plant, task);
+      EXPECT_TRUE(out.succeeded()) << to_string(out.reason) << ": " << out.detail;
+      EXPECT_FALSE(std::isfinite(conjugate(plant.wire_state()))) << "ends in the model's stable region";
+    }
+    {
+      ExactModelPlant plant(truth, resting);
+      TaskController ctl(kWire, cfg);
+      TaskSpec task;
+      task.goal = deeper;
+      const auto out = run_task(ctl, plant, task);
+      EXPECT_EQ(out.reason, StopReason::kUnstable) << out.detail;
+      EXPECT_EQ(out.steps, 0) << "no step deeper into the unstable region";
+    }
+  }
 }
 
 TEST(TaskController, WorkspaceBoxStopsTheStepThatWouldLeaveIt) {

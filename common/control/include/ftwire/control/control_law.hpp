@@ -19,6 +19,7 @@ struct Step {
   double scale = 1.0;                  ///< limit scale s ∈ (0, 1]
   Mat6 jacobian = Mat6::Zero();        ///< J_η(ã), (rad, m) per (N·m, N)
   Pose model_pose = Pose::Identity();  ///< Γ_η(ã): the model's b for the measured state
+  Vec6 measured_a = Vec6::Zero();      ///< ã (N·m, N, base wire frame): the state the step starts from
   Vec6 predicted_a = Vec6::Zero();     ///< ã + s·K·(a_t − ã) (N·m, N): linear prediction of a_{i+1}
 };
 
