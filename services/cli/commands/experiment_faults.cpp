@@ -320,6 +320,7 @@ system::TaskResult FaultExperiment::resume(system::System& sys, const Vec6& star
   track.path(plan->waypoints());
   track.goal_wrench(plan->waypoints().back().a());
   track.tolerance(0.15);
+  track.max_steps(200);  // a planned path has more waypoints than a GOTO has steps
   go = request(sys, track);
   *how = "tracked a planned stable path of " + std::to_string(plan->waypoints().size()) +
          " waypoints; the direct way was " + first_end;
