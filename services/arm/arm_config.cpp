@@ -63,6 +63,7 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "workspace_max",
                 "workspace_enabled",
                 "check_stability",
+                "stability_recovery",
                 "prediction",
                 "open_loop_points",
                 "stale_timeout",
@@ -113,6 +114,7 @@ ArmConfig read_arm_config(const config::Config& s) {
     throw s.error("workspace_max", "must exceed workspace_min on every axis");
   }
   k.check_stability = s.get<bool>("check_stability", k.check_stability);
+  k.stability_recovery = s.get<bool>("stability_recovery", k.stability_recovery);
   const auto pred = s.get<std::string>("prediction", "linear");
   if (pred == "linear") {
     k.prediction = control::Prediction::kLinear;

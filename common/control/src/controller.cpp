@@ -166,7 +166,8 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a, const std::
   d.target = next_pose(commanded_, s.twist);
   Verdict v = check_workspace(effective_.workspace, d.target);
   if (v.ok() && effective_.check_stability)
-    v = check_predicted_stability(model_, s, effective_.prediction, effective_.loading);
+    v = check_predicted_stability(model_, s, effective_.prediction, effective_.loading,
+                                  effective_.stability_recovery);
   if (!v.ok()) {
     d.action = Action::kStopped;
     d.reason = v.reason;

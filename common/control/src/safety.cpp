@@ -59,7 +59,7 @@ Verdict check_workspace(const WorkspaceBox& box, const Pose& target) {
 }
 
 Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how,
-                                  const Loading& load) {
+                                  const Loading& load, bool recover) {
   Vec6 a = step.predicted_a;
   if (how == Prediction::kShoot) {
     const Pose target = step.model_pose * geometry::exp_se3(step.twist);
@@ -73,11 +73,18 @@ Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Pr
   if (fr.singular) return {StopReason::kUnstable, "predicted state is in the singular set"};
   if (!fr.stable) {
     const ModelPoint now = evaluate_model(p, load, step.measured_a, true, true);
-    if (now.ok && !now.singular && !now.stable && fr.conjugate_t > now.conjugate_t) return {};
-    char buf[160];
-    std::snprintf(buf, sizeof buf,
-                  "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)", fr.conjugate_t,
-                  p.L);
+    const bool now_unstable = now.ok && !now.singular && !now.stable;
+    if (recover && now_unstable && fr.conjugate_t > now.conjugate_t) return {};
+    char buf[240];
+    int n = std::snprintf(buf, sizeof buf,
+                          "predicted state is unstable (conjugate point at t = %.4f m of L = %.4f m)",
+                          fr.conjugate_t, p.L);
+    if (now_unstable && n > 0 && n < static_cast<int>(sizeof buf)) {
+      std::snprintf(buf + n, sizeof buf - static_cast<std::size_t>(n),
+                    recover ? "; the measured state too (t = %.4f m), and this step goes deeper"
+                            : "; the measured state too (t = %.4f m): stability_recovery steps out",
+                    now.conjugate_t);
+    }
     return {StopReason::kUnstable, buf};
   }
   return {};

@@ -420,9 +420,13 @@ bool FaultExperiment::check_recovery(system::System& sys, Case& c, const control
     req.waypoints(5);
     req.seed(c.seed);
     const auto r = sys.plan(req, 30.0);
-    ok = r && r->success();
+    // Recovered: it plans, or it refuses a start or goal outside its space by name (the pair's
+    // states are not drawn inside the planner's bounds): the restarted service answers.
+    const bool refused = r && !r->success() && r->reason().rfind("invalid ", 0) == 0;
+    ok = r && (r->success() || refused);
     what << (!r             ? "no answer from the restarted ftwire-plan within 30 s"
              : r->success() ? "planned " + std::to_string(r->waypoints().size()) + " waypoints"
+             : refused      ? "answered, refusing the request: " + r->reason()
                             : "plan failed: " + r->reason());
   } else {
     ok = true;
@@ -602,7 +606,8 @@ void FaultExperiment::run_seed(std::uint64_t seed,
     std::snprintf(plan_cfg, sizeof plan_cfg, "{wire_c: [%.9g, %.9g, %.9g], wire_length: %.9g, seed: %llu}",
                   w.c.x(), w.c.y(), w.c.z(), w.L, static_cast<unsigned long long>(seed));
     cfg.plan_section = plan_cfg;
-    cfg.arm_section = "{samples: 10, tolerance: 0.05, max_steps: 60" +
+    // A kill can leave the wire where the model calls it unstable: the resume steps out of it.
+    cfg.arm_section = "{samples: 10, tolerance: 0.05, max_steps: 60, stability_recovery: true" +
                       (opt_.arm_config.empty() ? std::string() : ", " + opt_.arm_config) + "}";
     sys.write_config(cfg);
     sys.connect([this](const wire_msgs::msg::WireState& s) { obs_.wire_state(s); });

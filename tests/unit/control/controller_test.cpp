@@ -331,9 +331,9 @@ TEST(TaskController, StopsBeforeAStepIntoABuckledConfiguration) {
 
 TEST(TaskController, RecoversFromARestingStateTheModelCallsUnstable) {
   // The real wire (a stiffer plant) rests stably in a state the controller's model calls
-  // unstable, as after a fault left the arm where the model is wrong. Steps that move the model's
-  // conjugate point away from the base are the way back: the task to a stable goal succeeds. A
-  // goal deeper in is refused at the first step.
+  // unstable, as after a fault left the arm where the model is wrong. With stability_recovery,
+  // steps that move the model's conjugate point away from the base are the way back: the task to
+  // a stable goal succeeds; a goal deeper in is refused at the first step. Without, it stays.
   auto state = [](double f1) { return from_hat(0.0, 0.3, 0.0, f1, 0.5, 0.0); };
   double f_unstable = 0.0;
   for (double sign : {-1.0, 1.0}) {
@@ -364,6 +364,19 @@ TEST(TaskController, RecoversFromARestingStateTheModelCallsUnstable) {
   for (const Prediction how : {Prediction::kLinear, Prediction::kShoot}) {
     ControllerConfig cfg;
     cfg.prediction = how;
+    {
+      // Off by default: the arm stays, and the reason says why.
+      ExactModelPlant plant(truth, resting);
+      TaskController ctl(kWire, cfg);
+      TaskSpec task;
+      task.goal = stable_goal;
+      const auto out = run_task(ctl, plant, task);
+      EXPECT_EQ(out.reason, StopReason::kUnstable) << out.detail;
+      EXPECT_EQ(out.steps, 0);
+      EXPECT_NE(out.detail.find("the measured state too"), std::string::npos) << out.detail;
+      EXPECT_NE(out.detail.find("stability_recovery"), std::string::npos) << out.detail;
+    }
+    cfg.stability_recovery = true;
     {
       ExactModelPlant plant(truth, resting);
       TaskController ctl(kWire, cfg);

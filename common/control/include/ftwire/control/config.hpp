@@ -74,6 +74,10 @@ struct ControllerConfig {
   int max_steps = 200;              ///< step budget (gripper commands) of one task
   WorkspaceBox workspace;
   bool check_stability = true;  ///< refuse a step whose predicted configuration is unstable
+  /// With check_stability: out of a measured state the model itself calls unstable, accept steps
+  /// that move the conjugate point away from the base (safety.hpp). Off by default: near a
+  /// physical fold such a step can snap the wire; without it the arm stays where it is.
+  bool stability_recovery = false;
   Prediction prediction = Prediction::kLinear;
   int open_loop_points = 20;  ///< poses on the straight line of an open-loop task (≥ 2)
   Loading loading;            ///< the model's weight: J, Γ, stability and the open loop use it

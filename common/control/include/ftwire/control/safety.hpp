@@ -41,13 +41,14 @@ Verdict check_workspace(const WorkspaceBox& box, const Pose& target);
 /// compute_step()): kLinear evaluates forward(step.predicted_a), kShoot the equilibrium at
 /// Γ(ã)·exp(δb) shot from step.predicted_a. Unstable, singular, or no equilibrium → kUnstable.
 /// The model carries the weight `load` (forward_model.hpp; default weightless).
-/// Recovery: when the measured ã itself is unstable in the model (the wire rests where the
+/// `recover`: when the measured ã itself is unstable in the model (the wire rests where the
 /// model says it cannot, e.g. after a fault left the arm in a pose the model gets wrong), a
-/// predicted state that is unstable too is accepted only if its conjugate point lies farther
-/// from the base than ã's (arc length t, m): the step moves towards the model's stable region,
-/// the only way back to where its guarantees hold. A step deeper in is refused as before.
+/// predicted state that is unstable too is accepted if its conjugate point lies farther from
+/// the base than ã's (arc length t, m): the step moves towards the model's stable region, the
+/// only way back to where its guarantees hold. A step deeper in is refused. Without `recover`
+/// the refusal says that ã is unstable too.
 Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how,
-                                  const Loading& load = {});
+                                  const Loading& load = {}, bool recover = false);
 
 /// Staleness of a feedback stream: stale when no valid sample arrived within `timeout_s` of the
 /// last valid one, or of reset() when none has arrived since. Times in ns of one monotonic clock.
