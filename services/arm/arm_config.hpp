@@ -46,10 +46,11 @@ struct ArmConfig {
   double command_timeout_s = 0.075;
   double command_refresh_s = 0.02;  ///< re-send period of the executing command (refresh)
   double settle_timeout_s = 10.0;   ///< a command not settled (ArmState) within this → fail "driver"
-  double start_timeout_s = 5.0;     ///< no ArmState (fail "driver") or no WireState ever (stop "stale") within this after a request
-  double linear_speed = 0.0;        ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
-  double angular_speed = 0.0;       ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
-  rod::WireParams wire;             ///< model η until a WireParams sample arrives (latched topic)
+  /// No ArmState (fail "driver") or no WireState ever (stop "stale") within this after a request.
+  double start_timeout_s = 5.0;
+  double linear_speed = 0.0;   ///< GripperCommand.max_linear_speed, m/s (0 = driver default)
+  double angular_speed = 0.0;  ///< GripperCommand.max_angular_speed, rad/s (0 = driver default)
+  rod::WireParams wire;        ///< model η until a WireParams sample arrives (latched topic)
   /// Adopt only WireParams flagged converged: an unconverged estimate (few samples, a parameter
   /// at its bound, two updates that disagree) would drive the arm with a wrong model.
   bool require_converged_params = true;

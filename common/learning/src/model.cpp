@@ -15,6 +15,7 @@
 
 #include "ftwire/estimation/error_summary.hpp"
 #include "ftwire/estimation/polyline_distance.hpp"
+#include "marker_distance.hpp"
 
 namespace ftwire::learning {
 namespace {
@@ -235,9 +236,33 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
   }
   if (o.epochs < 1 || o.patience < 1 || o.batch < 1 || o.hidden < 1 || o.hidden > 4096 ||
       !(o.learning_rate > 0.0) || !(o.weight_decay >= 0.0) || !(o.sncae_latent_weight >= 0.0) ||
-      o.threads < 1) {
-    error = "bad training options (epochs, patience, batch, hidden, learning rate, weight decay, threads)";
+      !(o.correction_penalty >= 0.0) || !std::isfinite(o.correction_penalty) || !(o.smoothness >= 0.0) ||
+      !std::isfinite(o.smoothness) || !(o.stretch >= 0.0) || !std::isfinite(o.stretch) || o.threads < 1) {
+    error =
+        "bad training options (epochs, patience, batch, hidden, learning rate, weight decay, correction "
+        "penalty, smoothness, stretch, threads)";
     return nullptr;
+  }
+  const bool marker_loss = o.loss == LossKind::kMarkers;
+  std::size_t n_markers = 0;  // K, markers per sample (loss markers)
+  if (marker_loss) {
+    if (o.kind == ModelKind::kSncae) {
+      error =
+          "loss markers: not for sncae (its loss is built on the shape targets); use fcnn, dcnn or hybrid";
+      return nullptr;
+    }
+    if (data.markers.size() != n || data.markers[0].empty()) {
+      error = "loss markers: the training set has no markers";
+      return nullptr;
+    }
+    n_markers = data.markers[0].size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (data.markers[i].size() != n_markers) {
+        error = "loss markers: sample " + std::to_string(i) + " has " +
+                std::to_string(data.markers[i].size()) + " markers, sample 0 has " +
+                std::to_string(n_markers);
+        return nullptr;
+      }
   }
   const auto n_val = static_cast<std::size_t>(std::ceil(o.val_fraction * static_cast<double>(n)));
   const std::size_t n_train = n - n_val;
@@ -318,18 +343,108 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     const torch::Tensor Xt = X.slice(0, 0, nt), Yt = Y.slice(0, 0, nt);
     const torch::Tensor Xv = X.slice(0, nt), Yv = Y.slice(0, nt);
 
+    // The output's base (physics shape, or the mean shape) normalised by y_scale: the predicted
+    // polyline is base + net(a) in these units (loss markers, stretch).
+    torch::Tensor B;
+    if (marker_loss || o.stretch > 0.0) {
+      std::vector<float> base(n * static_cast<std::size_t>(3 * m));
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < m; ++k)
+          for (int d = 0; d < 3; ++d) {
+            const auto e = static_cast<std::size_t>(3 * k + d);
+            const double b = hybrid ? data.physics[i][static_cast<std::size_t>(k)](d) : y_mean[e];
+            base[i * static_cast<std::size_t>(3 * m) + e] = static_cast<float>(b / y_scale);
+          }
+      B = torch::from_blob(base.data(), {ni, m, 3}, torch::kFloat).clone();
+    }
+    // Loss markers: the markers (normalised by y_scale) and their mask.
+    torch::Tensor Bt, Bv, Mt, Mv, Wt, Wv;
+    if (marker_loss) {
+      const auto nk = static_cast<std::int64_t>(n_markers);
+      std::vector<float> mk(n * n_markers * 3, 0.0F), mw(n * n_markers, 0.0F);
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t k = 0; k < n_markers; ++k) {
+          const Vec3& x = data.markers[i][k];
+          if (!x.allFinite()) continue;
+          for (int d = 0; d < 3; ++d)
+            mk[(i * n_markers + k) * 3 + static_cast<std::size_t>(d)] = static_cast<float>(x(d) / y_scale);
+          mw[i * n_markers + k] = 1.0F;
+        }
+      }
+      const torch::Tensor M = torch::from_blob(mk.data(), {ni, nk, 3}, torch::kFloat).clone();
+      const torch::Tensor W = torch::from_blob(mw.data(), {ni, nk}, torch::kFloat).clone();
+      Bt = B.slice(0, 0, nt), Bv = B.slice(0, nt);
+      Mt = M.slice(0, 0, nt), Mv = M.slice(0, nt);
+      Wt = W.slice(0, 0, nt), Wv = W.slice(0, nt);
+      if (!(Wt.sum(1) > 0).any().item<bool>()) {
+        error = "loss markers: no training sample has a finite marker";
+        return nullptr;
+      }
+    }
+    // Per-sample squared marker distance (normalised²) of the output `y` (B, 3m).
+    auto marker_sq = [&](const torch::Tensor& y, const torch::Tensor& base, const torch::Tensor& mk,
+                         const torch::Tensor& mw) {
+      return detail::marker_sq_distance(base + y.view({-1, m, 3}), mk, mw);
+    };
+
     Net& net = *impl->net;
     torch::optim::Adam opt(net.parameters(),
                            torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));
     const bool sncae = o.kind == ModelKind::kSncae;
     const double w = o.sncae_latent_weight;
-    auto loss_of = [&](const torch::Tensor& x, const torch::Tensor& y) {
-      torch::Tensor loss = torch::mse_loss(net.decode(x), y);
-      if (sncae) {
-        const torch::Tensor z = net.encode(y);
-        loss = loss + torch::mse_loss(net.decode(z), y) + w * torch::mse_loss(z, x);
+    const double penalty = o.correction_penalty;
+    const double smooth = o.smoothness * std::pow(static_cast<double>(m - 1), 4);
+    // Stretch: the reference segment length ℓ (normalised), the mean over the training targets.
+    double seg = 0.0;
+    for (std::size_t i = 0; i < n_train; ++i)
+      for (int k = 0; k + 1 < m; ++k)
+        seg += (data.shapes[i][static_cast<std::size_t>(k + 1)] - data.shapes[i][static_cast<std::size_t>(k)])
+                   .norm() /
+               static_cast<double>(n_train * static_cast<std::size_t>(m - 1));
+    seg /= y_scale;
+    auto loss_of = [&](const torch::Tensor& idx) {
+      const torch::Tensor x = Xt.index_select(0, idx);
+      const torch::Tensor out = net.decode(x);
+      torch::Tensor loss;
+      if (marker_loss) {
+        loss =
+            marker_sq(out, Bt.index_select(0, idx), Mt.index_select(0, idx), Wt.index_select(0, idx)).mean();
+      } else {
+        const torch::Tensor y = Yt.index_select(0, idx);
+        loss = torch::mse_loss(out, y);
+        if (sncae) {
+          const torch::Tensor z = net.encode(y);
+          loss = loss + torch::mse_loss(net.decode(z), y) + w * torch::mse_loss(z, x);
+        }
+      }
+      if (penalty > 0.0) loss = loss + penalty * out.pow(2).mean();
+      if (smooth > 0.0) {
+        const torch::Tensor c = out.view({-1, m, 3});
+        const torch::Tensor dd = c.slice(1, 2, m) - 2 * c.slice(1, 1, m - 1) + c.slice(1, 0, m - 2);
+        loss = loss + smooth * dd.pow(2).sum(-1).mean();
+      }
+      if (o.stretch > 0.0) {
+        const torch::Tensor p = B.index_select(0, idx) + out.view({-1, m, 3});
+        const torch::Tensor len = (p.slice(1, 1, m) - p.slice(1, 0, m - 1)).pow(2).sum(-1).add(1e-12).sqrt();
+        loss = loss + o.stretch * (len / seg - 1.0).pow(2).mean();
       }
       return loss;
+    };
+    // Early-stopping metric of the validation block: points, the normalised squared point error;
+    // markers, the median over the samples with a marker of their marker RMS (mm).
+    auto validation = [&]() {
+      torch::NoGradGuard g;
+      const torch::Tensor out = net.decode(Xv);
+      if (!marker_loss) return torch::mse_loss(out, Yv).item<double>();  // the shape error only
+      const torch::Tensor d2 = marker_sq(out, Bv, Mv, Wv).contiguous();
+      const torch::Tensor count = Wv.sum(1).contiguous();
+      const auto d2a = d2.accessor<float, 1>();
+      const auto ca = count.accessor<float, 1>();
+      std::vector<double> rms;
+      for (std::int64_t i = 0; i < d2.size(0); ++i)
+        if (ca[i] > 0.0F) rms.push_back(1e3 * y_scale * std::sqrt(static_cast<double>(d2a[i])));
+      if (rms.empty()) return 0.0;  // no validation marker: every epoch ties, the first is kept
+      return estimation::summarise_errors(rms).median;
     };
 
     std::mt19937_64 rng(o.seed);
@@ -347,17 +462,13 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
       for (std::int64_t s = 0; s < nt; s += o.batch) {
         const torch::Tensor idx = order.slice(0, s, std::min<std::int64_t>(s + o.batch, nt));
         opt.zero_grad();
-        const torch::Tensor loss = loss_of(Xt.index_select(0, idx), Yt.index_select(0, idx));
+        const torch::Tensor loss = loss_of(idx);
         loss.backward();
         opt.step();
         train_sum += loss.item<double>();
         ++batches;
       }
-      double val = 0.0;
-      {
-        torch::NoGradGuard g;
-        val = torch::mse_loss(net.decode(Xv), Yv).item<double>();  // the shape error only
-      }
+      const double val = validation();
       if (!std::isfinite(val)) {
         error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
         return nullptr;
@@ -415,6 +526,11 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
                       {"learning_rate", o.learning_rate},
                       {"weight_decay", o.weight_decay},
                       {"sncae_latent_weight", w},
+                      {"loss", loss_name(o.loss)},
+                      {"val_metric", marker_loss ? "median marker RMS (mm)" : "point MSE (normalised)"},
+                      {"correction_penalty", penalty},
+                      {"smoothness", o.smoothness},
+                      {"stretch", o.stretch},
                       {"data_hash", hash_training_set(data)}};
     return model;
   } catch (const c10::Error& e) {

@@ -773,8 +773,9 @@ FTWIRE_EXPERIMENT("faults", [](CLI::App& app) -> std::function<int()> {
   app.add_option("--arm-config", o->arm_config,
                  "extra ftwire-arm keys, YAML flow items (a broken variant: \"feedback_deadline: 0\")");
   app.add_flag("--no-gate", o->no_gate, "exit 0 whenever every case ran (targets not checked)");
-  app.add_option("--resume", o->resume,
-                 "to the next start: goto (a planned path when its straight way is unstable) or plan (always)")
+  app.add_option(
+         "--resume", o->resume,
+         "to the next start: goto (a planned path when its straight way is unstable) or plan (always)")
       ->check(CLI::IsMember({"goto", "plan"}));
   return [o] { return FaultExperiment(*o).run(); };
 });

@@ -5,22 +5,29 @@
 ///       (--wire PRESET | --c c1,c2,c3 --length L) [--calibration FILE]
 ///       [--physics analytic|loaded [--gravity gx,gy,gz --rho-a X]] [--range FIRST:LAST]
 ///       [--seed N] [--epochs N] [--patience N] [--val-block f] [--hidden N] [--batch N]
-///       [--lr X] [--latent-weight W]
+///       [--lr X] [--weight-decay X] [--latent-weight W] [--loss points|markers]
+///       [--correction-penalty X] [--smoothness X] [--stretch X]
 ///
 /// Per sample: input a = calibration(w) (w the recorded wrench tau_x..f_z, N·m and N, base wire
 /// frame; a = w without --calibration), target the curve points p0..p<m−1> (m, base wire frame),
-/// markers for the validation error. The hybrid also gets the physics shape of a (gravity-free,
-/// or loaded: ρA = --rho-a kg/m under g = --gravity m/s² in the base wire frame), computed once.
-/// Several --from files are concatenated in the order given (--range applies to each). The
-/// validation block is the last --val-block fraction of the samples (contiguous: the samples are
-/// a walk, a shuffled split would leak neighbours); training stops early after --patience epochs
-/// without a better validation loss and keeps the best weights. Deterministic for a seed (one
-/// thread). A progress bar on stderr when it is a terminal.
+/// markers for the validation error. --loss markers (fcnn, dcnn, hybrid) trains on the markers
+/// instead: the mean squared distance from each measured marker to the predicted polyline, and
+/// stops early on the validation block's median marker RMS (ftwire::learning, training_loss.hpp).
+/// --correction-penalty λ adds λ·mean(net(a)²) (normalised): the hybrid's correction is pulled to
+/// zero; --smoothness μ adds μ·∫|net''|² (the network output's second arc-length derivative,
+/// normalised), which keeps a marker-trained shape a smooth curve; --stretch ν adds ν·mean((segment
+/// length / the targets' mean segment length − 1)²): the wire is inextensible. The hybrid also gets the
+/// physics shape of a (gravity-free, or loaded: ρA = --rho-a kg/m under g = --gravity m/s² in the base wire
+/// frame), computed once. Several --from files are concatenated in the order given (--range applies to each).
+/// The validation block is the last --val-block fraction of the samples (contiguous: the samples are a walk,
+/// a shuffled split would leak neighbours); training stops early after --patience epochs without a better
+/// validation loss and keeps the best weights. Deterministic for a seed (one thread). A progress bar on
+/// stderr when it is a terminal.
 ///
 /// Output: FILE (LibTorch archive + JSON metadata, `ftwire estimate --backend learned --model
 /// FILE`), a summary on stderr, and as the last stdout line
 ///   {"model":kind,"samples":n,"epochs":n,"seconds":x,"val_median_mm":x,"best_epoch":n,
-///    "train_samples":n,"val_samples":n,"seed":n,"out":FILE}
+///    "train_samples":n,"val_samples":n,"seed":n,"loss":"points"|"markers","out":FILE}
 /// Exit 0 on success, 1 when training fails (diverged), 2 on bad input (one line on stderr).
 #include <unistd.h>
 
@@ -55,6 +62,8 @@ struct Options {
   std::string gravity_text, rho_a_text;
   std::string seed_text = "0", epochs_text = "800", patience_text = "80", val_text = "0.15";
   std::string hidden_text = "128", batch_text = "32", lr_text = "1e-3", latent_text = "1";
+  std::string weight_decay_text = "1e-5", loss_text = "points", penalty_text = "0", smooth_text = "0";
+  std::string stretch_text = "0";
 };
 
 #ifdef FTWIRE_HAVE_LEARNING
@@ -88,6 +97,17 @@ int train(const Options& o) {
   if (!(to.learning_rate > 0.0)) throw BadInput("--lr: must be > 0");
   to.sncae_latent_weight = parse_number(o.latent_text, "--latent-weight");
   if (!(to.sncae_latent_weight >= 0.0)) throw BadInput("--latent-weight: must be >= 0");
+  to.weight_decay = parse_number(o.weight_decay_text, "--weight-decay");
+  if (!(to.weight_decay >= 0.0)) throw BadInput("--weight-decay: must be >= 0");
+  to.correction_penalty = parse_number(o.penalty_text, "--correction-penalty");
+  if (!(to.correction_penalty >= 0.0)) throw BadInput("--correction-penalty: must be >= 0");
+  to.smoothness = parse_number(o.smooth_text, "--smoothness");
+  if (!(to.smoothness >= 0.0)) throw BadInput("--smoothness: must be >= 0");
+  to.stretch = parse_number(o.stretch_text, "--stretch");
+  if (!(to.stretch >= 0.0)) throw BadInput("--stretch: must be >= 0");
+  if (auto e = learning::parse_loss(o.loss_text, to.loss)) throw BadInput("--loss: " + *e);
+  if (to.loss == learning::LossKind::kMarkers && *kind == learning::ModelKind::kSncae)
+    throw BadInput("--loss markers: not for sncae (use fcnn, dcnn or hybrid)");
 
   // Physics backend of the hybrid (its shapes are computed once, for every training sample).
   nlohmann::json physics = {{"backend", o.physics}};
@@ -188,6 +208,7 @@ int train(const Options& o) {
   j["train_samples"] = report.train_samples;
   j["val_samples"] = report.val_samples;
   j["seed"] = to.seed;
+  j["loss"] = learning::loss_name(to.loss);
   j["out"] = o.out;
   std::cout << j.dump() << std::endl;
   return 0;
@@ -221,6 +242,15 @@ std::function<int()> setup_learn(CLI::App& app) {
   t->add_option("--batch", o->batch_text, "mini-batch size (default 32)");
   t->add_option("--lr", o->lr_text, "Adam learning rate (default 1e-3)");
   t->add_option("--latent-weight", o->latent_text, "sncae: weight of the latent-to-wrench term (default 1)");
+  t->add_option("--weight-decay", o->weight_decay_text, "Adam weight decay (L2, default 1e-5)");
+  t->add_option("--loss", o->loss_text,
+                "training loss: points (curve points, default) or markers (marker distance to the shape)");
+  t->add_option("--correction-penalty", o->penalty_text,
+                "weight of mean(net(a)^2): pulls the hybrid's correction to zero (default 0)");
+  t->add_option("--smoothness", o->smooth_text,
+                "weight of the network output's squared second derivative along the wire (default 0)");
+  t->add_option("--stretch", o->stretch_text,
+                "weight of the squared relative segment stretch of the predicted shape (default 0)");
   return [o, t]() -> int {
     if (!t->parsed()) return 2;
 #ifdef FTWIRE_HAVE_LEARNING

@@ -1,7 +1,7 @@
 # ftwire::learning (LibTorch): models learn rod-model shapes, determinism, save/load, bad files,
-# the hybrid's zero correction. Only with FTWIRE_WITH_TORCH.
+# the hybrid's zero correction, the marker training loss. Only with FTWIRE_WITH_TORCH.
 if(NOT TARGET ftwire_learning)
   return()
 endif()
-ftwire_add_gtest(test_learning SOURCES test_learning.cpp
+ftwire_add_gtest(test_learning SOURCES test_learning.cpp test_training_loss.cpp
   DEPS ftwire::learning ftwire::estimation ftwire::rod LABELS unit TIMEOUT 120)

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "ftwire/geometry/types.hpp"
+#include "ftwire/learning/training_loss.hpp"
 
 namespace ftwire::learning {
 
@@ -49,6 +50,7 @@ struct TrainingSet {
   std::vector<std::vector<Vec3>> physics;  ///< hybrid: physics shape of a, m points (m); else empty
   /// Optional markers per sample (m, NaN = missing): the validation error is then the marker
   /// RMS of `ftwire estimate` (estimation::marker_error); without them, the RMS point error.
+  /// Required by LossKind::kMarkers (the same count for every sample).
   std::vector<std::vector<Vec3>> markers;
 };
 
@@ -64,7 +66,26 @@ struct TrainOptions {
   int hidden = 128;                  ///< width of the hidden layers
   double sncae_latent_weight = 1.0;  ///< w of the SnCAE loss
   int threads = 1;                   ///< torch::set_num_threads (1: deterministic)
-  /// Called once per epoch (epoch from 1, losses in normalised units); may be empty.
+  /// Training loss and early-stopping metric (training_loss.hpp). kMarkers: fcnn, dcnn, hybrid
+  /// (not sncae, whose loss is built on the shape targets); needs TrainingSet::markers.
+  LossKind loss = LossKind::kPoints;
+  /// λ ≥ 0: adds λ · mean(net(a)²) (normalised output) to the loss. For the hybrid this pulls
+  /// the correction towards zero, i.e. towards the physics shape; for the other kinds towards
+  /// the mean training shape. 0: no term.
+  double correction_penalty = 0.0;
+  /// μ ≥ 0: adds μ · (m−1)⁴ · mean_k |c_{k+1} − 2c_k + c_{k−1}|² of the network output c (normalised;
+  /// for the hybrid the correction, else the departure from the mean shape): a discretised
+  /// ∫|c''|² over the unit arc length. It keeps the correction a smooth curve: the marker loss
+  /// alone (closest point, no ordering) is also minimised by a polyline that zig-zags through the
+  /// markers (measured: 4 m long, 175° turns per segment). 0: no term.
+  double smoothness = 0.0;
+  /// ν ≥ 0: adds ν · mean_k (|p_{k+1} − p_k| / ℓ − 1)² of the predicted polyline p, with ℓ the
+  /// mean segment length of the training targets (≈ L/(m−1)): the wire is inextensible, and a
+  /// polyline that games the marker loss has to be longer than the wire. 0: no term.
+  double stretch = 0.0;
+  /// Called once per epoch (epoch from 1); train_loss in normalised units, val_loss the
+  /// early-stopping metric (points: normalised squared error; markers: median marker RMS, mm).
+  /// May be empty.
   std::function<void(int epoch, int max_epochs, double train_loss, double val_loss)> progress;
 };
 
