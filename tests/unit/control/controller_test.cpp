@@ -30,6 +30,18 @@ bool stable_state(const rod::WireParams& p, const Vec6& a) {
   return fr.ok && fr.stable && !fr.singular;
 }
 
+/// The first f̃1 (normalised, searched outwards in steps of 0.5 up to 80, negative side first)
+/// at which the family state(f̃1) is unstable on kWire; 0 when none is.
+template <class Family>
+double first_unstable_load(const Family& state) {
+  for (double sign : {-1.0, 1.0}) {
+    for (double f = 0.0; f <= 80.0; f += 0.5) {
+      if (!stable_state(kWire, state(sign * f))) return sign * f;
+    }
+  }
+  return 0.0;
+}
+
 bool stable_line(const Vec6& a0, const Vec6& a1, int n = 21) {
   for (const Vec6& a : straight_line(a0, a1, n)) {
     if (!stable_state(kWire, a)) return false;
@@ -289,13 +301,7 @@ TEST(TaskController, StopsBeforeAStepIntoABuckledConfiguration) {
   // Along f̃1 the straight column buckles (Euler); find the first unstable load on a slightly
   // bent family, start 8 below it and aim 20 beyond it.
   auto state = [](double f1) { return from_hat(0.0, 0.3, 0.0, f1, 0.5, 0.0); };
-  double f_unstable = 0.0;
-  for (double sign : {-1.0, 1.0}) {
-    for (double f = 0.0; f <= 80.0 && f_unstable == 0.0; f += 0.5) {
-      if (!stable_state(kWire, state(sign * f))) f_unstable = sign * f;
-    }
-    if (f_unstable != 0.0) break;
-  }
+  const double f_unstable = first_unstable_load(state);
   ASSERT_NE(f_unstable, 0.0) << "no buckled configuration found";
   const double dir = f_unstable > 0 ? 1.0 : -1.0;
   const Vec6 start = state(f_unstable - dir * 8.0);
@@ -335,13 +341,7 @@ TEST(TaskController, RecoversFromARestingStateTheModelCallsUnstable) {
   // steps that move the model's conjugate point away from the base are the way back: the task to
   // a stable goal succeeds; a goal deeper in is refused at the first step. Without, it stays.
   auto state = [](double f1) { return from_hat(0.0, 0.3, 0.0, f1, 0.5, 0.0); };
-  double f_unstable = 0.0;
-  for (double sign : {-1.0, 1.0}) {
-    for (double f = 0.0; f <= 80.0 && f_unstable == 0.0; f += 0.5) {
-      if (!stable_state(kWire, state(sign * f))) f_unstable = sign * f;
-    }
-    if (f_unstable != 0.0) break;
-  }
+  const double f_unstable = first_unstable_load(state);
   ASSERT_NE(f_unstable, 0.0) << "no buckled configuration found";
   const double dir = f_unstable > 0 ? 1.0 : -1.0;
   const Vec6 resting = state(f_unstable + dir * 4.0);

@@ -16,6 +16,7 @@
 #include "ftwire/learning/model.hpp"
 #include "ftwire/learning/training_data.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "rod_shapes.hpp"
 
 namespace ftwire::learning {
 namespace {
@@ -27,14 +28,7 @@ const Vec6 kA0 = (Vec6() << 0.01, 0.02, 0.03, -0.05, 0.04, 0.02).finished();  //
 
 /// Analytic (gravity-free) shape of a on `p`, kPoints points.
 std::vector<Vec3> rod_shape(const rod::WireParams& p, const Vec6& a) {
-  rod::ForwardOptions fo;
-  fo.points = kPoints;
-  fo.jacobian = false;
-  fo.stability = false;
-  fo.self_intersection = false;
-  const auto r = rod::forward(p, a, fo);
-  EXPECT_TRUE(r.ok) << r.error;
-  return r.points;
+  return test::rod_shape(p, a, kPoints);
 }
 
 /// n random wrenches around kA0 (±0.03 N·m, ±0.06 N) and their analytic shapes on `truth`;

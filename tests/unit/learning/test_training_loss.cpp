@@ -14,6 +14,7 @@
 #include "ftwire/learning/model.hpp"
 #include "ftwire/learning/training_loss.hpp"
 #include "ftwire/rod/forward.hpp"
+#include "rod_shapes.hpp"
 
 namespace ftwire::learning {
 namespace {
@@ -165,17 +166,7 @@ TEST(LearningLoss, BadLossNamesAndInputsAreOneLineErrors) {
 constexpr int kPoints = 32;
 constexpr int kMarkers = 11;
 
-/// Analytic shape of a on `p` with `points` nodes at equal arc length (m).
-std::vector<Vec3> rod_nodes(const rod::WireParams& p, const Vec6& a, int points) {
-  rod::ForwardOptions fo;
-  fo.points = points;
-  fo.jacobian = false;
-  fo.stability = false;
-  fo.self_intersection = false;
-  const auto r = rod::forward(p, a, fo);
-  EXPECT_TRUE(r.ok) << r.error;
-  return r.points;
-}
+using test::rod_shape;
 
 /// n random wrenches; physics shapes on the nominal wire, markers (11, one of them missing in
 /// every 5th sample) on a 30 % stiffer one, and as targets the physics shapes themselves: the
@@ -192,9 +183,9 @@ TrainingSet marker_dataset(std::size_t n, std::uint64_t seed) {
     Vec6 a = a0;
     for (int j = 0; j < 6; ++j) a(j) += (j < 3 ? 0.03 : 0.06) * u(rng);
     d.a.push_back(a);
-    d.physics.push_back(rod_nodes(physics, a, kPoints));
+    d.physics.push_back(rod_shape(physics, a, kPoints));
     d.shapes.push_back(d.physics.back());
-    d.markers.push_back(rod_nodes(truth, a, kMarkers));
+    d.markers.push_back(rod_shape(truth, a, kMarkers));
     if (i % 5 == 0) d.markers.back()[4] = Vec3::Constant(std::nan(""));
   }
   return d;
