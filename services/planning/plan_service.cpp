@@ -3,20 +3,25 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
+#include "ftwire/collision/checker.hpp"
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/planning/planner_factory.hpp"
 #include "scene_msg.hpp"
+#ifdef FTWIRE_HAVE_LEARNING
+#include "goal_encoder.hpp"
+#endif
 
 namespace ftwire::planning_service {
 
 PlanServiceConfig parse_config(const config::Config& s) {
   s.allow_only({"max_concurrent", "queue_size", "wire_c", "wire_length", "wire_radius", "model_points",
                 "scene_file", "planner", "time_limit", "refine_time", "margin", "motion_resolution",
-                "workspace_radius", "seed", "model", "line_density_kg_m", "gravity_base"});
+                "workspace_radius", "seed", "model", "line_density_kg_m", "gravity_base", "goal_encoder"});
   PlanServiceConfig c;
   c.max_concurrent = static_cast<int>(s.number("max_concurrent", c.max_concurrent, 1, 16));
   c.queue_size = static_cast<int>(s.number("queue_size", c.queue_size, 0, 1000));
@@ -42,6 +47,12 @@ PlanServiceConfig parse_config(const config::Config& s) {
       throw s.error("scene_file", e.what());
     }
   }
+  c.goal_encoder = s.get<std::string>("goal_encoder", "");
+#ifndef FTWIRE_HAVE_LEARNING
+  if (!c.goal_encoder.empty())
+    throw s.error("goal_encoder",
+                  "not available in this build (configured without LibTorch: FTWIRE_WITH_TORCH=OFF)");
+#endif
   auto& p = c.planner;
   p.planner = s.get<std::string>("planner", p.planner);
   bool known = false;
@@ -65,7 +76,9 @@ std::string PlanService::describe() const {
   return "consumes " + std::string(dds::topics::kPlanRequest) + ", " + std::string(dds::topics::kScene) +
          " (latched), " + std::string(dds::topics::kParams) + " (latched); produces " +
          std::string(dds::topics::kPlanResult) + "; " + std::to_string(cfg_.max_concurrent) +
-         " worker(s), queue " + std::to_string(cfg_.queue_size) + ", default planner " + cfg_.planner.planner;
+         " worker(s), queue " + std::to_string(cfg_.queue_size) + ", default planner " +
+         cfg_.planner.planner + ", goal shapes by " +
+         (cfg_.goal_encoder.empty() ? "shape fit" : "encoder " + cfg_.goal_encoder);
 }
 
 void PlanService::add_options(CLI::App& app) {
@@ -82,6 +95,22 @@ void PlanService::configure(const config::Config& section) {
   if (!cfg_.scene_file.empty()) {
     file_scene_ = std::make_shared<const collision::Scene>(collision::load_scene(cfg_.scene_file));
   }
+#ifdef FTWIRE_HAVE_LEARNING
+  encoder_.reset();
+  if (!cfg_.goal_encoder.empty()) {
+    std::string error;
+    auto e = GoalEncoder::load(cfg_.goal_encoder, error);
+    if (!e) throw section.error("goal_encoder", error);
+    const rod::WireParams& w = e->wire();
+    if ((w.c - cfg_.wire.c).cwiseAbs().maxCoeff() > 0.05 * cfg_.wire.c.maxCoeff() ||
+        std::abs(w.L - cfg_.wire.L) > 0.05 * cfg_.wire.L)
+      spdlog::warn(
+          "ftwire-plan: goal_encoder was trained on c = ({}, {}, {}) N·m², L = {} m, not the "
+          "configured wire: its goal wrenches are for that wire",
+          w.c(0), w.c(1), w.c(2), w.L);
+    encoder_ = std::move(e);
+  }
+#endif
   // OMPL's seed is process-wide and must be set before any OMPL RNG exists (config.hpp).
   planning::seed_ompl(cfg_.planner.seed);
 }
@@ -234,41 +263,105 @@ PlanService::Result PlanService::serve(const Request& req) {
   q.start = dds::from_array(req.start());
   q.planner = req.planner();
   q.time_limit = req.time_limit();
-  if (req.goal_kind() == wire_msgs::msg::PlanRequest_Constants::GOAL_SHAPE) {
+  const bool shape_goal = req.goal_kind() == wire_msgs::msg::PlanRequest_Constants::GOAL_SHAPE;
+  auto model = cfg_.model == "loaded" ? planning::make_loaded_rod_model(params, cfg_.line_density_kg_m,
+                                                                        cfg_.gravity_base, cfg_.model_points)
+                                      : planning::make_rod_model(params, cfg_.model_points);
+  // Which goal a shape became: "shape fit" or "encoder sncae FILE" (PlanResult.reason, log).
+  std::string goal_source;
+  if (shape_goal) {
     std::vector<geometry::Vec3> pts;
     pts.reserve(req.goal_shape().size());
     for (const auto& p : req.goal_shape()) pts.push_back(dds::from_point(p));
-    q.goal = planning::GoalSpec::from_shape(std::move(pts));
+    if (encoder_) {
+      std::string why;
+      if (!encode_goal(pts, *model, *scene, pc, q.goal, goal_source, why)) {
+        out.reason("invalid goal: " + why + " (goal: " + goal_source + ")");
+        spdlog::info("ftwire-plan: request {} failed: {}", req.request_id(), out.reason());
+        return out;
+      }
+    } else {
+      goal_source = "shape fit";
+      q.goal = planning::GoalSpec::from_shape(std::move(pts));
+    }
   } else if (req.goal_kind() == wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH) {
     q.goal = planning::GoalSpec::from_wrench(dds::from_array(req.goal_wrench()));
   } else {
     out.reason("invalid request: unknown goal_kind " + std::to_string(req.goal_kind()));
     return out;
   }
-  spdlog::info("ftwire-plan: request {} from {}: planner {}, {} obstacles, params {}", req.request_id(),
-               req.client(), q.planner.empty() ? pc.planner : q.planner, scene->obstacles.size(),
-               params_source);
-  planning::WirePlanner planner(cfg_.model == "loaded"
-                                    ? planning::make_loaded_rod_model(params, cfg_.line_density_kg_m,
-                                                                      cfg_.gravity_base, cfg_.model_points)
-                                    : planning::make_rod_model(params, cfg_.model_points),
-                                *scene, pc);
+  spdlog::info("ftwire-plan: request {} from {}: planner {}, {} obstacles, params {}, goal {}",
+               req.request_id(), req.client(), q.planner.empty() ? pc.planner : q.planner,
+               scene->obstacles.size(), params_source, shape_goal ? goal_source : "wrench");
+  planning::WirePlanner planner(std::move(model), *scene, pc);
   const planning::PlanResult r = planner.plan(q);
   out.planner(r.planner);
   out.planning_time(r.planning_time);
   out.path_length(r.path_length);
   if (!r.ok()) {
-    out.reason(std::string(planning::to_string(r.status)) + ": " + r.reason);
+    out.reason(std::string(planning::to_string(r.status)) + ": " + r.reason +
+               (shape_goal ? " (goal: " + goal_source + ")" : ""));
     spdlog::info("ftwire-plan: request {} failed in {:.3f} s: {}", req.request_id(), r.total_time,
                  out.reason());
     return out;
   }
   out.success(true);
+  if (shape_goal) out.reason("goal: " + goal_source);  // a wrench goal keeps the empty reason
   out.waypoints().reserve(r.waypoints.size());
   for (const auto& w : r.waypoints) out.waypoints().push_back(to_msg(w));
   spdlog::info("ftwire-plan: request {} planned in {:.3f} s ({:.3f} s total): {} waypoints, length {:.2f}",
                req.request_id(), r.planning_time, r.total_time, r.waypoints.size(), r.path_length);
   return out;
+}
+
+bool PlanService::encode_goal(const std::vector<geometry::Vec3>& shape, const planning::WireModel& model,
+                              const collision::Scene& scene, const planning::PlannerConfig& pc,
+                              planning::GoalSpec& goal, std::string& source, std::string& why) const {
+#ifdef FTWIRE_HAVE_LEARNING
+  source = "encoder " + encoder_->name();
+  geometry::Vec6 a;
+  if (!encoder_->encode(shape, a, why)) {
+    why = "goal encoder: " + why;
+    return false;
+  }
+  // The shape the model decodes for its own goal wrench: checked against the scene (the planner
+  // checks the wire model's shape of a), and compared with the goal shape at the model's points.
+  std::vector<geometry::Vec3> decoded;
+  if (!encoder_->decode(a, decoded, why)) {
+    why = "goal decoder: " + why;
+    return false;
+  }
+  std::string ignored;
+  const auto target = geometry::resample_equal_arc(shape, encoder_->points(), ignored);
+  double sq = 0.0;
+  for (std::size_t k = 0; target && k < decoded.size(); ++k) sq += ((*target)[k] - decoded[k]).squaredNorm();
+  const double rms = std::sqrt(sq / static_cast<double>(decoded.size()));
+  const planning::ModelSample tip = model.evaluate(a);  // b places the second gripper's shapes
+  collision::CheckerOptions co;
+  co.radius = model.params().radius;
+  co.margin = pc.collision_margin;
+  collision::CollisionChecker fcl(scene, co);
+  const collision::CheckResult c = fcl.check(decoded, tip.ok ? tip.tip : geometry::Pose::Identity());
+  char buf[256];
+  if (c.in_collision) {
+    std::snprintf(buf, sizeof buf, "decoded goal shape: segment %d within margin of '%s' (%.1f mm < %.1f mm)",
+                  c.nearest.segment, c.nearest.name.c_str(), 1e3 * c.nearest.distance,
+                  1e3 * pc.collision_margin);
+    why = buf;
+    return false;
+  }
+  std::snprintf(buf, sizeof buf,
+                ": a = [%.5g, %.5g, %.5g, %.5g, %.5g, %.5g], decoded shape %.1f mm RMS off the goal, "
+                "clearance %.1f mm",
+                a(0), a(1), a(2), a(3), a(4), a(5), 1e3 * rms, 1e3 * c.min_distance);
+  source += buf;
+  goal = planning::GoalSpec::from_wrench(a);
+  return true;
+#else
+  (void)shape, (void)model, (void)scene, (void)pc, (void)goal, (void)source;
+  why = "goal encoder not built";
+  return false;
+#endif
 }
 
 void PlanService::reply(Result r, const Request& req) {

@@ -9,7 +9,8 @@
 /// Requests are queued by the DDS callback and served by `max_concurrent` worker threads (never
 /// on the middleware's thread); when `queue_size` requests are already waiting, a new one is
 /// refused at once with the reason. Each request gets its own WirePlanner (scene and parameters
-/// as of the moment it starts), so workers share nothing but the OMPL RNG.
+/// as of the moment it starts), so workers share nothing but the OMPL RNG (and the goal
+/// encoder, whose calls are serialised).
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/PlanResultPubSubTypes.h>
 #include <wire_msgs/msg/ScenePubSubTypes.h>
@@ -48,11 +49,17 @@ struct PlanServiceConfig {
   double line_density_kg_m = 0.0;                   ///< ρA of the loaded model, kg/m
   geometry::Vec3 gravity_base{0.0, 0.0, -9.80665};  ///< g in the base wire frame, m/s²
   std::string scene_file;  ///< scene used when the request asks for the latched scene and none arrived
+  /// A model file of kind sncae (`ftwire learn train --model sncae`): a GOAL_SHAPE goal is then
+  /// encoded to its goal wrench by the model's encoder (goal_encoder.hpp) instead of the shape fit
+  /// of the wire model. Empty: the shape fit. Needs LibTorch.
+  std::string goal_encoder;
   planning::PlannerConfig planner;  ///< planner defaults (planner, time_limit, margin, workspace, ...)
 };
 
 /// Parses and validates the section; throws config::ConfigError naming the key.
 PlanServiceConfig parse_config(const config::Config& section);
+
+class GoalEncoder;
 
 class PlanService final : public service::Service {
  public:
@@ -70,9 +77,18 @@ class PlanService final : public service::Service {
   void on_request(const Request& req);  // DDS thread: enqueue or refuse
   void worker();
   Result serve(const Request& req);
+  /// goal_encoder: the goal wrench of a goal shape (points base first, base wire frame, m), after
+  /// checking the model's decoded shape of it against `scene` (radius, pc.collision_margin).
+  /// `source` names the encoder (and, on success, the decoded shape's RMS distance to the goal
+  /// shape and its clearance); false and a one-line `why` when encoding fails or the decoded
+  /// shape collides.
+  bool encode_goal(const std::vector<geometry::Vec3>& shape, const planning::WireModel& model,
+                   const collision::Scene& scene, const planning::PlannerConfig& pc, planning::GoalSpec& goal,
+                   std::string& source, std::string& why) const;
   void reply(Result r, const Request& req);
 
   PlanServiceConfig cfg_;
+  std::shared_ptr<const GoalEncoder> encoder_;  // goal_encoder, nullptr without
   std::optional<int> flag_max_concurrent_;
   service::Context* ctx_ = nullptr;
 

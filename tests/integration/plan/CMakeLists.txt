@@ -7,6 +7,17 @@ ftwire_add_gtest(plan_service_test SOURCES plan_service_test.cpp
   LABELS integration planning TIMEOUT 150)
 target_include_directories(plan_service_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning)
 add_dependencies(plan_service_test ftwire-plan)
+# goal_encoder: trains a small SnCAE in the test (with LibTorch; else checks the key is refused).
+ftwire_add_gtest(plan_goal_encoder_test SOURCES plan_goal_encoder_test.cpp
+  DEPS ftwire::bridge ftwire::planning ftwire::rod ftwire::collision ftwire::dds ftwire_test_support
+  LABELS integration planning TIMEOUT 120)
+target_include_directories(plan_goal_encoder_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning)
+add_dependencies(plan_goal_encoder_test ftwire-plan)
+if(TARGET ftwire_learning)
+  target_sources(plan_goal_encoder_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning/goal_encoder.cpp)
+  target_link_libraries(plan_goal_encoder_test PRIVATE ftwire::learning nlohmann_json::nlohmann_json)
+  target_compile_definitions(plan_goal_encoder_test PRIVATE FTWIRE_HAVE_LEARNING=1)
+endif()
 if(TARGET ftwire)
   add_dependencies(plan_service_test ftwire)
   # deploy/launch-netns.sh: two network namespaces over a veth pair, UDP only. Needs root and

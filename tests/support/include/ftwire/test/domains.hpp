@@ -17,6 +17,7 @@ inline constexpr int kIdentify = 123;            ///< tests/integration/identify
 inline constexpr int kArm = 124;                 ///< tests/integration/arm
 inline constexpr int kPlan = 125;                ///< tests/integration/plan
 inline constexpr int kIdentifyChain = 126;       ///< tests/integration/identify sim → sensing → identify
+inline constexpr int kPlanGoalEncoder = 127;     ///< tests/integration/plan, ftwire-plan goal_encoder
 inline constexpr int kE2e = 130;                 ///< tests/e2e demo
 inline constexpr int kE2eControl = 131;          ///< tests/e2e experiment control
 inline constexpr int kE2ePlan = 132;             ///< tests/e2e experiment plan (narrow passage)
