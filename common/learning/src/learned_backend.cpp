@@ -62,6 +62,10 @@ std::unique_ptr<LearnedBackend> LearnedBackend::load(const std::string& path,
   b->options_ = options;
   b->model_ = Model::load(path, error);
   if (!b->model_) return nullptr;
+  if (b->model_->kind() == ModelKind::kLambda) {
+    error = "model '" + path + "': is a lambda model (a -> gripper pose), not a shape model";
+    return nullptr;
+  }
   if (auto e = wire_from_metadata(b->model_->metadata(), b->params_)) {
     error = "model '" + path + "': " + *e;
     return nullptr;

@@ -15,6 +15,8 @@
 
 #include "ftwire/estimation/error_summary.hpp"
 #include "ftwire/estimation/polyline_distance.hpp"
+#include "ftwire/learning/rotation_6d.hpp"
+#include "gram_schmidt.hpp"
 #include "marker_distance.hpp"
 
 namespace ftwire::learning {
@@ -36,7 +38,7 @@ struct Net : torch::nn::Module {
   ModelKind kind;
   int m;       ///< output points
   int hidden;  ///< hidden width
-  // fcnn, hybrid: 6 → H → H → H → 3m
+  // fcnn, hybrid: 6 → H → H → H → 3m; lambda: 6 → H → H → H → 9 (position 3, rotation 6-D)
   torch::nn::Linear l1{nullptr}, l2{nullptr}, l3{nullptr}, out{nullptr};
   // dcnn, sncae decoder: 6 → H → 32·m/4 → (32, m/4) → ConvT → (16, m/2) → ConvT → (3, m)
   torch::nn::Linear d1{nullptr}, d2{nullptr};
@@ -45,6 +47,7 @@ struct Net : torch::nn::Module {
   torch::nn::Conv1d ec1{nullptr}, ec2{nullptr};
   torch::nn::Linear e1{nullptr}, e2{nullptr};
 
+  static constexpr int kPoseOutputs = 9;  ///< lambda: position (3) + 6-D rotation (6)
   static constexpr int kC1 = 32;
   static constexpr int kC2 = 16;
 
@@ -53,11 +56,11 @@ struct Net : torch::nn::Module {
     using torch::nn::ConvTranspose1dOptions;
     using torch::nn::Linear;
     using torch::nn::LinearOptions;
-    if (k == ModelKind::kFcnn || k == ModelKind::kHybrid) {
+    if (k == ModelKind::kFcnn || k == ModelKind::kHybrid || k == ModelKind::kLambda) {
       l1 = register_module("l1", Linear(6, hidden));
       l2 = register_module("l2", Linear(hidden, hidden));
       l3 = register_module("l3", Linear(hidden, hidden));
-      out = register_module("out", Linear(hidden, 3 * m));
+      out = register_module("out", Linear(hidden, k == ModelKind::kLambda ? kPoseOutputs : 3 * m));
       if (k == ModelKind::kHybrid) zero_output();  // start from the physics shape
     } else {
       d1 = register_module("d1", Linear(6, hidden));
@@ -75,7 +78,8 @@ struct Net : torch::nn::Module {
     }
   }
 
-  /// Normalised a (B, 6) → normalised output (B, 3m), point-major (x0, y0, z0, x1, …).
+  /// Normalised a (B, 6) → normalised output (B, 3m), point-major (x0, y0, z0, x1, …); lambda:
+  /// (B, 9), the normalised position and the 6-D rotation's departure from the mean rotation's.
   torch::Tensor decode(const torch::Tensor& a) {
     if (l1) {
       auto h = torch::tanh(l1->forward(a));
@@ -127,12 +131,15 @@ std::string kind_name(ModelKind k) {
       return "sncae";
     case ModelKind::kHybrid:
       return "hybrid";
+    case ModelKind::kLambda:
+      return "lambda";
   }
   return "?";
 }
 
 std::optional<ModelKind> parse_kind(const std::string& name) {
-  for (ModelKind k : {ModelKind::kFcnn, ModelKind::kDcnn, ModelKind::kSncae, ModelKind::kHybrid})
+  for (ModelKind k :
+       {ModelKind::kFcnn, ModelKind::kDcnn, ModelKind::kSncae, ModelKind::kHybrid, ModelKind::kLambda})
     if (kind_name(k) == name) return k;
   return std::nullopt;
 }
@@ -152,6 +159,9 @@ std::string hash_training_set(const TrainingSet& data) {
     if (i < data.shapes.size())
       for (const auto& p : data.shapes[i])
         for (int d = 0; d < 3; ++d) mix(p(d));
+    if (i < data.poses.size())
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) mix(data.poses[i].matrix()(r, c));
   }
   std::ostringstream s;
   s << std::hex << h;
@@ -164,8 +174,10 @@ struct Model::Impl {
   ModelKind kind = ModelKind::kFcnn;
   int m = 0;
   std::vector<double> a_mean, a_std;  ///< input normalisation (6), N·m and N
-  std::vector<double> y_mean;         ///< output mean (3m), m (zeros for the hybrid)
-  double y_scale = 1.0;               ///< output scale, m
+  /// Output mean (3m), m (zeros for the hybrid); lambda: (9) the mean position (m) and the 6-D
+  /// representation of the mean rotation (dimensionless).
+  std::vector<double> y_mean;
+  double y_scale = 1.0;  ///< output scale, m (lambda: of the position only)
 
   /// Normalisation from the metadata (already validated).
   void normalisation_from_meta() {
@@ -186,6 +198,7 @@ void Model::zero_output_layer() { impl_->net->zero_output(); }
 
 std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions& o,
                                     const nlohmann::json& meta, TrainReport& report, std::string& error) {
+  if (o.kind == ModelKind::kLambda) return train_pose(data, o, meta, report, error);
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = data.a.size();
   const bool hybrid = o.kind == ModelKind::kHybrid;
@@ -610,9 +623,11 @@ std::unique_ptr<Model> Model::load(const std::string& path, std::string& error,
     const int m = j.value("points", 0);
     const int hidden = j.value("hidden", 0);
     const bool conv = *kind == ModelKind::kDcnn || *kind == ModelKind::kSncae;
-    if (m < 8 || m > 4096 || (conv && m % 4 != 0) || hidden < 1 || hidden > 4096 ||
-        !number_array("a_mean", 6) || !number_array("a_std", 6) ||
-        !number_array("y_mean", static_cast<std::size_t>(3 * m)) || !j.contains("y_scale") ||
+    const bool lambda = *kind == ModelKind::kLambda;
+    const bool points_ok = lambda ? m == 0 : m >= 8 && m <= 4096 && (!conv || m % 4 == 0);
+    const std::size_t outputs = lambda ? Net::kPoseOutputs : static_cast<std::size_t>(3 * m);
+    if (!points_ok || hidden < 1 || hidden > 4096 || !number_array("a_mean", 6) ||
+        !number_array("a_std", 6) || !number_array("y_mean", outputs) || !j.contains("y_scale") ||
         !j["y_scale"].is_number() || !(j["y_scale"].get<double>() > 0.0)) {
       error = where + "metadata: bad points, hidden or normalisation";
       return nullptr;
@@ -642,6 +657,10 @@ bool Model::predict(const Vec6& a, const std::vector<Vec3>* physics, std::vector
   const Impl& im = *impl_;
   if (!a.allFinite()) {
     error = "input wrench is not finite";
+    return false;
+  }
+  if (im.kind == ModelKind::kLambda) {
+    error = "a lambda model predicts the gripper pose, not a shape (Model::pose)";
     return false;
   }
   const bool hybrid = im.kind == ModelKind::kHybrid;
@@ -707,6 +726,272 @@ bool Model::encode(const std::vector<Vec3>& shape, Vec6& a, std::string& error) 
     error = "LibTorch: " + first_line(e.what_without_backtrace());
     return false;
   }
+  return true;
+}
+
+std::unique_ptr<Model> Model::train_pose(const TrainingSet& data, const TrainOptions& o,
+                                         const nlohmann::json& meta, TrainReport& report,
+                                         std::string& error) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = data.a.size();
+  if (n < 8) {
+    error = "too few training samples (" + std::to_string(n) + ", need at least 8)";
+    return nullptr;
+  }
+  if (data.poses.size() != n) {
+    error = "lambda: needs the gripper pose b of every sample (" + std::to_string(data.poses.size()) +
+            " of " + std::to_string(n) + ")";
+    return nullptr;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!data.a[i].allFinite()) {
+      error = "training set: sample " + std::to_string(i) + " has a non-finite input";
+      return nullptr;
+    }
+    const geometry::Mat3 r = data.poses[i].linear();
+    if (!data.poses[i].matrix().allFinite() ||
+        (r.transpose() * r - geometry::Mat3::Identity()).norm() > 1e-6 || r.determinant() < 0.0) {
+      error = "training set: sample " + std::to_string(i) +
+              " has a non-finite pose or one that is not a rotation";
+      return nullptr;
+    }
+  }
+  if (!(o.val_fraction > 0.0 && o.val_fraction <= 0.5)) {
+    error = "validation fraction must be in (0, 0.5]";
+    return nullptr;
+  }
+  if (o.epochs < 1 || o.patience < 1 || o.batch < 1 || o.hidden < 1 || o.hidden > 4096 ||
+      !(o.learning_rate > 0.0) || !(o.weight_decay >= 0.0) || !(o.rotation_weight >= 0.0) ||
+      !std::isfinite(o.rotation_weight) || o.threads < 1) {
+    error =
+        "bad training options (epochs, patience, batch, hidden, learning rate, weight decay, rotation "
+        "weight, threads)";
+    return nullptr;
+  }
+  if (o.loss != LossKind::kPoints || o.correction_penalty != 0.0 || o.smoothness != 0.0 || o.stretch != 0.0) {
+    error = "lambda: the loss is the pose's (no markers loss, correction penalty, smoothness or stretch)";
+    return nullptr;
+  }
+  const auto n_val = static_cast<std::size_t>(std::ceil(o.val_fraction * static_cast<double>(n)));
+  const std::size_t n_train = n - n_val;
+  if (n_val < 1 || n_train < 4) {
+    error = "training set too small for a validation block";
+    return nullptr;
+  }
+  try {
+    torch::set_num_threads(o.threads);
+    torch::manual_seed(o.seed);
+    auto impl = std::make_unique<Impl>();
+    impl->kind = ModelKind::kLambda;
+    impl->m = 0;
+
+    // Normalisation from the training part only: a per component; the position by its mean and
+    // one RMS scale; the rotation relative to the mean rotation (Gram–Schmidt of the mean of the
+    // first two columns; the identity if that is degenerate).
+    const double nt_d = static_cast<double>(n_train);
+    Vec6 a_mean = Vec6::Zero(), a_var = Vec6::Zero(), six_mean = Vec6::Zero();
+    Vec3 p_mean = Vec3::Zero();
+    for (std::size_t i = 0; i < n_train; ++i) {
+      a_mean += data.a[i] / nt_d;
+      p_mean += data.poses[i].translation() / nt_d;
+      six_mean += rotation_to_6d(data.poses[i].linear()) / nt_d;
+    }
+    double ss = 0.0;
+    for (std::size_t i = 0; i < n_train; ++i) {
+      a_var += (data.a[i] - a_mean).cwiseAbs2() / nt_d;
+      ss += (data.poses[i].translation() - p_mean).squaredNorm();
+    }
+    double y_scale = std::sqrt(ss / (3.0 * nt_d));
+    if (!(y_scale > 1e-9)) y_scale = 1e-3;  // every position the same: any scale
+    const auto r_mean = rotation_from_6d(six_mean.head<3>(), six_mean.tail<3>());
+    const Vec6 six0 = rotation_to_6d(r_mean ? *r_mean : geometry::Mat3::Identity());
+    std::vector<double> a_m(6), a_s(6), y_mean(Net::kPoseOutputs);
+    for (int j = 0; j < 6; ++j) {
+      a_m[static_cast<std::size_t>(j)] = a_mean(j);
+      a_s[static_cast<std::size_t>(j)] = a_var(j) > 1e-24 ? std::sqrt(a_var(j)) : 1.0;
+      y_mean[static_cast<std::size_t>(3 + j)] = six0(j);
+    }
+    for (int d = 0; d < 3; ++d) y_mean[static_cast<std::size_t>(d)] = p_mean(d);
+
+    nlohmann::json j = meta.is_object() ? meta : nlohmann::json::object();
+    j["format"] = kFormat;
+    j["version"] = kVersion;
+    j["kind"] = kind_name(ModelKind::kLambda);
+    j["points"] = 0;
+    j["hidden"] = o.hidden;
+    j["outputs"] =
+        "pose b: position (3, (b - y_mean[0:3]) / y_scale) + 6-D rotation (6, y_mean[3:9] + output, "
+        "Gram-Schmidt)";
+    j["a_mean"] = a_m;
+    j["a_std"] = a_s;
+    j["y_mean"] = y_mean;
+    j["y_scale"] = y_scale;
+    impl->meta = j;
+    impl->normalisation_from_meta();
+    impl->net = std::make_shared<Net>(ModelKind::kLambda, 0, o.hidden);
+
+    // Tensors: inputs (n, 6) and normalised positions (n, 3), rotations (n, 3, 3), float.
+    std::vector<float> xa(n * 6), pa(n * 3), ra(n * 9);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int jj = 0; jj < 6; ++jj)
+        xa[i * 6 + static_cast<std::size_t>(jj)] = static_cast<float>(
+            (data.a[i](jj) - a_m[static_cast<std::size_t>(jj)]) / a_s[static_cast<std::size_t>(jj)]);
+      for (int d = 0; d < 3; ++d)
+        pa[i * 3 + static_cast<std::size_t>(d)] =
+            static_cast<float>((data.poses[i].translation()(d) - p_mean(d)) / y_scale);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          ra[i * 9 + static_cast<std::size_t>(3 * r + c)] = static_cast<float>(data.poses[i].linear()(r, c));
+    }
+    const auto ni = static_cast<std::int64_t>(n);
+    const auto nt = static_cast<std::int64_t>(n_train);
+    const torch::Tensor X = torch::from_blob(xa.data(), {ni, 6}, torch::kFloat).clone();
+    const torch::Tensor P = torch::from_blob(pa.data(), {ni, 3}, torch::kFloat).clone();
+    const torch::Tensor R = torch::from_blob(ra.data(), {ni, 3, 3}, torch::kFloat).clone();
+    std::vector<float> s0(six0.data(), six0.data() + 6);
+    const torch::Tensor S0 = torch::from_blob(s0.data(), {1, 6}, torch::kFloat).clone();
+    const torch::Tensor Xt = X.slice(0, 0, nt), Pt = P.slice(0, 0, nt), Rt = R.slice(0, 0, nt);
+    const torch::Tensor Xv = X.slice(0, nt), Pv = P.slice(0, nt), Rv = R.slice(0, nt);
+
+    Net& net = *impl->net;
+    torch::optim::Adam opt(net.parameters(),
+                           torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));
+    const double w = o.rotation_weight;
+    // Position MSE (normalised) + w · mean |R − R_true|²_F of the inputs `x` against (p, r).
+    auto loss_of = [&](const torch::Tensor& x, const torch::Tensor& p, const torch::Tensor& r) {
+      const torch::Tensor out = net.decode(x);
+      const torch::Tensor rot = detail::gram_schmidt(S0 + out.slice(1, 3, 9), kGramSchmidtMinNorm);
+      return torch::mse_loss(out.slice(1, 0, 3), p) + w * detail::rotation_sq_distance(rot, r).mean();
+    };
+
+    std::mt19937_64 rng(o.seed);
+    std::vector<std::int64_t> perm(n_train);
+    for (std::size_t i = 0; i < n_train; ++i) perm[i] = static_cast<std::int64_t>(i);
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<torch::Tensor> best_params;
+    int best_epoch = 0, epoch = 0;
+    for (epoch = 1; epoch <= o.epochs; ++epoch) {
+      for (std::size_t i = n_train - 1; i > 0; --i)
+        std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
+      const torch::Tensor order = torch::from_blob(perm.data(), {nt}, torch::kLong);
+      double train_sum = 0.0;
+      std::int64_t batches = 0;
+      for (std::int64_t s = 0; s < nt; s += o.batch) {
+        const torch::Tensor idx = order.slice(0, s, std::min<std::int64_t>(s + o.batch, nt));
+        opt.zero_grad();
+        const torch::Tensor loss =
+            loss_of(Xt.index_select(0, idx), Pt.index_select(0, idx), Rt.index_select(0, idx));
+        loss.backward();
+        opt.step();
+        train_sum += loss.item<double>();
+        ++batches;
+      }
+      double val = 0.0;
+      {
+        torch::NoGradGuard g;
+        val = loss_of(Xv, Pv, Rv).item<double>();
+      }
+      if (!std::isfinite(val)) {
+        error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
+        return nullptr;
+      }
+      if (val < best) {
+        best = val;
+        best_epoch = epoch;
+        best_params.clear();
+        for (const auto& p : net.parameters()) best_params.push_back(p.detach().clone());
+      }
+      if (o.progress) o.progress(epoch, o.epochs, train_sum / static_cast<double>(batches), val);
+      if (epoch - best_epoch >= o.patience) break;
+    }
+    {
+      torch::NoGradGuard g;
+      auto params = net.parameters();
+      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best_params[i]);
+    }
+    net.eval();
+    auto model = std::unique_ptr<Model>(new Model(std::move(impl)));
+
+    // Validation error of the kept weights: position (mm) and geodesic rotation angle (degrees).
+    std::vector<double> pos_mm, rot_deg;
+    for (std::size_t i = n_train; i < n; ++i) {
+      geometry::Pose b;
+      std::string e;
+      if (!model->pose(data.a[i], b, e)) continue;
+      pos_mm.push_back(1e3 * (b.translation() - data.poses[i].translation()).norm());
+      rot_deg.push_back(rotation_angle_deg(b.linear(), data.poses[i].linear()));
+    }
+    report.epochs = std::min(epoch, o.epochs);
+    report.best_epoch = best_epoch;
+    report.train_samples = n_train;
+    report.val_samples = n_val;
+    report.val_median_mm = estimation::summarise_errors(pos_mm).median;
+    report.val_median_deg = estimation::summarise_errors(rot_deg).median;
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    auto& mj = model->impl_->meta;
+    mj["training"] = {{"seed", o.seed},
+                      {"epochs", report.epochs},
+                      {"best_epoch", best_epoch},
+                      {"train_samples", n_train},
+                      {"val_samples", n_val},
+                      {"val_fraction", o.val_fraction},
+                      {"val_median_mm", report.val_median_mm},
+                      {"val_median_deg", report.val_median_deg},
+                      {"val_loss", best},
+                      {"batch", o.batch},
+                      {"learning_rate", o.learning_rate},
+                      {"weight_decay", o.weight_decay},
+                      {"rotation_weight", w},
+                      {"loss", "pose: position MSE (normalised) + rotation_weight * |R - R_true|_F^2"},
+                      {"val_metric", "pose loss (normalised)"},
+                      {"data_hash", hash_training_set(data)}};
+    return model;
+  } catch (const c10::Error& e) {
+    error = "LibTorch: " + first_line(e.what_without_backtrace());
+  } catch (const std::exception& e) {
+    error = first_line(e.what());
+  }
+  return nullptr;
+}
+
+bool Model::pose(const Vec6& a, geometry::Pose& out, std::string& error) const {
+  const Impl& im = *impl_;
+  if (im.kind != ModelKind::kLambda) {
+    error =
+        "only a lambda model gives the gripper pose (this one is " + kind_name(im.kind) + ", a shape model)";
+    return false;
+  }
+  if (!a.allFinite()) {
+    error = "input wrench is not finite";
+    return false;
+  }
+  Vec3 p, c1, c2;
+  try {
+    torch::NoGradGuard g;
+    float x[6];
+    for (int j = 0; j < 6; ++j)
+      x[j] = static_cast<float>((a(j) - im.a_mean[static_cast<std::size_t>(j)]) /
+                                im.a_std[static_cast<std::size_t>(j)]);
+    const torch::Tensor y = im.net->decode(torch::from_blob(x, {1, 6}, torch::kFloat)).contiguous();
+    const float* yp = y.data_ptr<float>();
+    for (int d = 0; d < 3; ++d) {
+      const auto du = static_cast<std::size_t>(d);
+      p(d) = im.y_mean[du] + im.y_scale * static_cast<double>(yp[d]);
+      c1(d) = im.y_mean[3 + du] + static_cast<double>(yp[3 + d]);
+      c2(d) = im.y_mean[6 + du] + static_cast<double>(yp[6 + d]);
+    }
+  } catch (const c10::Error& e) {
+    error = "LibTorch: " + first_line(e.what_without_backtrace());
+    return false;
+  }
+  const auto r = rotation_from_6d(c1, c2);
+  if (!p.allFinite() || !r) {
+    error = "model output is not finite or its 6-D rotation is degenerate";
+    return false;
+  }
+  out = geometry::Pose::Identity();
+  out.linear() = *r;
+  out.translation() = p;
   return true;
 }
 

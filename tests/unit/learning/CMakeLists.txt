@@ -3,5 +3,5 @@
 if(NOT TARGET ftwire_learning)
   return()
 endif()
-ftwire_add_gtest(test_learning SOURCES test_learning.cpp test_training_loss.cpp
+ftwire_add_gtest(test_learning SOURCES test_learning.cpp test_training_loss.cpp test_lambda.cpp
   DEPS ftwire::learning ftwire::estimation ftwire::rod LABELS unit TIMEOUT 120)

@@ -14,8 +14,8 @@ namespace ftwire::learning {
 
 class LearnedBackend final : public estimation::ShapeBackend {
  public:
-  /// Loads `path`. nullptr and a one-line `error` for a bad file, or metadata without valid
-  /// wire parameters / physics backend. `options.points` ≥ 2 output points.
+  /// Loads `path`. nullptr and a one-line `error` for a bad file, a lambda model (a pose, not a
+  /// shape), or metadata without valid wire parameters / physics backend. `options.points` ≥ 2 output points.
   static std::unique_ptr<LearnedBackend> load(const std::string& path,
                                               const estimation::ShapeOptions& options, std::string& error);
   ~LearnedBackend() override;

@@ -10,11 +10,18 @@
 ///   |dec(enc(x)) − x|² + |dec(a) − x|² + w·|enc(x) − a|² (all normalised);
 /// - hybrid: points = physics(a) + s·net(a): the network predicts only the correction of the
 ///   Kirchhoff shape of the same (calibrated) wrench, so the rod model carries the extrapolation;
-///   the output layer starts at zero (the untrained model is the physics model exactly).
+///   the output layer starts at zero (the untrained model is the physics model exactly);
+/// - lambda (Λ): a → the second gripper's pose b, not a shape: the fcnn's hidden layers with 9
+///   outputs, the position (normalised like the shapes) and a 6-D rotation (c1, c2) relative to
+///   the training set's mean rotation, mapped to R by Gram–Schmidt (rotation_6d.hpp). Loss: the
+///   normalised position MSE + rotation_weight · mean |R − R_true|²_F (= 4(1 − cos θ) ≈ 2θ², θ
+///   the geodesic angle). Evaluated by Model::pose; predict and encode refuse it, and a lambda
+///   file is refused where a shape model is expected (LearnedBackend) and vice versa.
 ///
 /// Frames and units: a = (τ1, τ2, τ3, f1, f2, f3), N·m and N, base wire frame (calibrated by the
 /// calibration recorded in the metadata, or the raw sensor wrench without one); points in the
-/// base wire frame, m, m of them at equal arc length t_k = k·L/(m−1).
+/// base wire frame, m, m of them at equal arc length t_k = k·L/(m−1); the pose b = T_base,tip
+/// (translation m, rotation: tip wire frame → base wire frame).
 ///
 /// File: one LibTorch archive holding the weights and, under the key "ftwire_meta", the JSON
 /// metadata (format, kind, architecture, normalisation, wire parameters, physics backend,
@@ -36,17 +43,20 @@ namespace ftwire::learning {
 using geometry::Vec3;
 using geometry::Vec6;
 
-enum class ModelKind { kFcnn, kDcnn, kSncae, kHybrid };
+enum class ModelKind { kFcnn, kDcnn, kSncae, kHybrid, kLambda };
 
-/// "fcnn", "dcnn", "sncae", "hybrid".
+/// "fcnn", "dcnn", "sncae", "hybrid", "lambda".
 std::string kind_name(ModelKind k);
 /// Inverse of kind_name; nothing for an unknown name.
 std::optional<ModelKind> parse_kind(const std::string& name);
 
 /// Training samples in recording order (the validation block is the contiguous tail).
 struct TrainingSet {
-  std::vector<Vec6> a;                     ///< model input per sample (N·m, N, base wire frame)
-  std::vector<std::vector<Vec3>> shapes;   ///< target centreline per sample, m points each (m)
+  std::vector<Vec6> a;                    ///< model input per sample (N·m, N, base wire frame)
+  std::vector<std::vector<Vec3>> shapes;  ///< target centreline per sample, m points each (m); lambda: unused
+  /// lambda: the target gripper pose b per sample (second gripper's wire frame in the base wire
+  /// frame; translation m, rotation orthonormal); the other kinds: unused.
+  std::vector<geometry::Pose> poses;
   std::vector<std::vector<Vec3>> physics;  ///< hybrid: physics shape of a, m points (m); else empty
   /// Optional markers per sample (m, NaN = missing): the validation error is then the marker
   /// RMS of `ftwire estimate` (estimation::marker_error); without them, the RMS point error.
@@ -66,6 +76,10 @@ struct TrainOptions {
   int hidden = 128;                  ///< width of the hidden layers
   double sncae_latent_weight = 1.0;  ///< w of the SnCAE loss
   int threads = 1;                   ///< torch::set_num_threads (1: deterministic)
+  /// lambda: weight of the rotation term mean |R − R_true|²_F (dimensionless) against the
+  /// normalised position MSE. At 1, 1° of rotation error (≈ 6.1e-4) weighs as much as a position
+  /// error of ≈ 2.5 % of the positions' standard deviation per coordinate.
+  double rotation_weight = 1.0;
   /// Training loss and early-stopping metric (training_loss.hpp). kMarkers: fcnn, dcnn, hybrid
   /// (not sncae, whose loss is built on the shape targets); needs TrainingSet::markers.
   LossKind loss = LossKind::kPoints;
@@ -95,7 +109,8 @@ struct TrainReport {
   int best_epoch = 0;  ///< epoch whose weights were kept
   std::size_t train_samples = 0;
   std::size_t val_samples = 0;
-  double val_median_mm = 0.0;  ///< median validation error of the kept weights, mm
+  double val_median_mm = 0.0;   ///< median validation error of the kept weights, mm (lambda: position)
+  double val_median_deg = 0.0;  ///< lambda: median validation rotation error (geodesic), degrees; else 0
   double seconds = 0.0;
 };
 
@@ -113,7 +128,9 @@ class Model {
   /// copied into the metadata (wire parameters, physics backend, calibration; see
   /// `ftwire learn train`); kind, architecture, normalisation, data hash, samples, epochs and
   /// the validation error are added. nullptr and a one-line `error` on bad data or options
-  /// (sizes that differ, non-finite values, too few samples, hybrid without physics shapes).
+  /// (sizes that differ, non-finite values, too few samples, hybrid without physics shapes,
+  /// lambda without poses). For lambda the validation error is the position error (mm) and the
+  /// rotation error (degrees) of the pose.
   static std::unique_ptr<Model> train(const TrainingSet& data, const TrainOptions& options,
                                       const nlohmann::json& meta, TrainReport& report, std::string& error);
 
@@ -126,15 +143,21 @@ class Model {
   [[nodiscard]] std::optional<std::string> save(const std::string& path) const;
 
   [[nodiscard]] ModelKind kind() const;
-  /// m, the number of output points.
+  /// m, the number of output points (0 for lambda).
   [[nodiscard]] int points() const;
   /// The metadata as stored in the file.
   [[nodiscard]] const nlohmann::json& metadata() const;
 
   /// Shape for input a (m points, m). `physics` (m points) is required for the hybrid and
-  /// ignored otherwise. false and a one-line `error` on non-finite input or a wrong size.
+  /// ignored otherwise. false and a one-line `error` on non-finite input, a wrong size or a
+  /// lambda model (not a shape model: use pose).
   bool predict(const Vec6& a, const std::vector<Vec3>* physics, std::vector<Vec3>& out,
                std::string& error) const;
+
+  /// Λ: the second gripper's pose b for input a (base wire frame; translation m, a proper
+  /// rotation from the Gram–Schmidt map). false and a one-line `error` for another kind,
+  /// non-finite input or a degenerate network output.
+  bool pose(const Vec6& a, geometry::Pose& out, std::string& error) const;
 
   /// SnCAE encoder: a shape (m points, m) → the wrench a whose decoded shape it is (used for
   /// goal shapes). false and a one-line error for another kind or a bad shape.
@@ -147,6 +170,10 @@ class Model {
  private:
   struct Impl;
   explicit Model(std::unique_ptr<Impl> impl);
+  /// train() of the lambda kind (pose targets instead of shapes).
+  static std::unique_ptr<Model> train_pose(const TrainingSet& data, const TrainOptions& options,
+                                           const nlohmann::json& meta, TrainReport& report,
+                                           std::string& error);
   std::unique_ptr<Impl> impl_;
 };
 
