@@ -8,7 +8,7 @@ if(NOT FTWIRE_WITH_TORCH OR NOT TARGET ftwire_estimation OR "sensing" IN_LIST FT
   return()
 endif()
 ftwire_add_library(learning
-  SOURCES src/model.cpp src/learned_backend.cpp src/training_data.cpp src/training_loss.cpp
+  SOURCES src/model.cpp src/learned_backend.cpp src/training_data.cpp src/training_loss.cpp src/goal_encoder.cpp
     src/rotation_6d.cpp
   DEPS ftwire::estimation ftwire::sensing ftwire::rod nlohmann_json::nlohmann_json
   PRIVATE_DEPS ${TORCH_LIBRARIES})

@@ -7,7 +7,6 @@ ftwire_add_executable(ftwire-plan SOURCES main.cpp plan_service.cpp
 target_include_directories(ftwire-plan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # goal_encoder: FILE (an SnCAE of `ftwire learn train`) only with LibTorch (the learning library).
 if(TARGET ftwire_learning)
-  target_sources(ftwire-plan PRIVATE goal_encoder.cpp)
   target_link_libraries(ftwire-plan PRIVATE ftwire::learning)
   target_compile_definitions(ftwire-plan PRIVATE FTWIRE_HAVE_LEARNING=1)
 endif()

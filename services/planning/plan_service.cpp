@@ -13,7 +13,7 @@
 #include "ftwire/planning/planner_factory.hpp"
 #include "scene_msg.hpp"
 #ifdef FTWIRE_HAVE_LEARNING
-#include "goal_encoder.hpp"
+#include "ftwire/learning/goal_encoder.hpp"
 #endif
 
 namespace ftwire::planning_service {
@@ -99,7 +99,7 @@ void PlanService::configure(const config::Config& section) {
   encoder_.reset();
   if (!cfg_.goal_encoder.empty()) {
     std::string error;
-    auto e = GoalEncoder::load(cfg_.goal_encoder, error);
+    auto e = learning::GoalEncoder::load(cfg_.goal_encoder, error);
     if (!e) throw section.error("goal_encoder", error);
     const rod::WireParams& w = e->wire();
     if ((w.c - cfg_.wire.c).cwiseAbs().maxCoeff() > 0.05 * cfg_.wire.c.maxCoeff() ||

@@ -34,6 +34,10 @@
 #include "ftwire/rod/wire_params.hpp"
 #include "ftwire/service/service.hpp"
 
+namespace ftwire::learning {
+class GoalEncoder;
+}  // namespace ftwire::learning
+
 namespace ftwire::planning_service {
 
 /// The `ftwire-plan:` section.
@@ -50,7 +54,7 @@ struct PlanServiceConfig {
   geometry::Vec3 gravity_base{0.0, 0.0, -9.80665};  ///< g in the base wire frame, m/s²
   std::string scene_file;  ///< scene used when the request asks for the latched scene and none arrived
   /// A model file of kind sncae (`ftwire learn train --model sncae`): a GOAL_SHAPE goal is then
-  /// encoded to its goal wrench by the model's encoder (goal_encoder.hpp) instead of the shape fit
+  /// encoded to its goal wrench by the model's encoder (learning/goal_encoder.hpp) instead of the shape fit
   /// of the wire model. Empty: the shape fit. Needs LibTorch.
   std::string goal_encoder;
   planning::PlannerConfig planner;  ///< planner defaults (planner, time_limit, margin, workspace, ...)
@@ -58,8 +62,6 @@ struct PlanServiceConfig {
 
 /// Parses and validates the section; throws config::ConfigError naming the key.
 PlanServiceConfig parse_config(const config::Config& section);
-
-class GoalEncoder;
 
 class PlanService final : public service::Service {
  public:
@@ -88,7 +90,7 @@ class PlanService final : public service::Service {
   void reply(Result r, const Request& req);
 
   PlanServiceConfig cfg_;
-  std::shared_ptr<const GoalEncoder> encoder_;  // goal_encoder, nullptr without
+  std::shared_ptr<const learning::GoalEncoder> encoder_;  // goal_encoder, nullptr without
   std::optional<int> flag_max_concurrent_;
   service::Context* ctx_ = nullptr;
 

@@ -14,7 +14,6 @@ ftwire_add_gtest(plan_goal_encoder_test SOURCES plan_goal_encoder_test.cpp
 target_include_directories(plan_goal_encoder_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning)
 add_dependencies(plan_goal_encoder_test ftwire-plan)
 if(TARGET ftwire_learning)
-  target_sources(plan_goal_encoder_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning/goal_encoder.cpp)
   target_link_libraries(plan_goal_encoder_test PRIVATE ftwire::learning nlohmann_json::nlohmann_json)
   target_compile_definitions(plan_goal_encoder_test PRIVATE FTWIRE_HAVE_LEARNING=1)
 endif()

@@ -30,8 +30,8 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "ftwire/learning/goal_encoder.hpp"
 #include "ftwire/learning/model.hpp"
-#include "goal_encoder.hpp"
 #endif
 
 namespace ftwire::test {
@@ -234,7 +234,7 @@ TEST(PlanGoalEncoder, ShapeGoalIsPlannedToTheEncodersWrench) {
 
   // What the service must get: this process's encoding of the same 50-point goal shape.
   const std::vector<Vec3> goal_shape = shape_of(w, open.goal, 50);
-  auto here = planning_service::GoalEncoder::load(model_path, error);
+  auto here = learning::GoalEncoder::load(model_path, error);
   ASSERT_TRUE(here) << error;
   Vec6 a_enc;
   ASSERT_TRUE(here->encode(goal_shape, a_enc, error)) << error;

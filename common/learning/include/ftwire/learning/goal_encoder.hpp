@@ -1,5 +1,6 @@
 #pragma once
 /// @file Goal shape → goal wrench through a learned SnCAE (ftwire-plan `goal_encoder: FILE`).
+/// LibTorch-free header.
 ///
 /// The SnCAE of `ftwire learn train --model sncae` maps m centreline points at equal arc length
 /// (t_k = k·L/(m−1), base first, base wire frame, m) to the wire state a = (τ, f) (N·m, N, base
@@ -20,7 +21,7 @@
 #include "ftwire/learning/model.hpp"
 #include "ftwire/rod/wire_params.hpp"
 
-namespace ftwire::planning_service {
+namespace ftwire::learning {
 
 using geometry::Vec3;
 using geometry::Vec6;
@@ -47,10 +48,10 @@ class GoalEncoder {
 
  private:
   GoalEncoder() = default;
-  std::unique_ptr<learning::Model> model_;
+  std::unique_ptr<Model> model_;
   std::string path_;
   rod::WireParams wire_;
   mutable std::mutex mutex_;  // one LibTorch call at a time
 };
 
-}  // namespace ftwire::planning_service
+}  // namespace ftwire::learning

@@ -1,17 +1,17 @@
-#include "goal_encoder.hpp"
+#include "ftwire/learning/goal_encoder.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "ftwire/learning/learned_backend.hpp"
 
-namespace ftwire::planning_service {
+namespace ftwire::learning {
 
 std::unique_ptr<GoalEncoder> GoalEncoder::load(const std::string& path, std::string& error) {
   std::unique_ptr<GoalEncoder> e(new GoalEncoder());
-  e->model_ = learning::Model::load(path, error, learning::ModelKind::kSncae);
+  e->model_ = Model::load(path, error, ModelKind::kSncae);
   if (!e->model_) return nullptr;
-  if (auto w = learning::wire_from_metadata(e->model_->metadata(), e->wire_)) {
+  if (auto w = wire_from_metadata(e->model_->metadata(), e->wire_)) {
     error = path + ": " + *w;
     return nullptr;
   }
@@ -31,4 +31,4 @@ bool GoalEncoder::decode(const Vec6& a, std::vector<Vec3>& shape, std::string& e
   return model_->predict(a, nullptr, shape, error);
 }
 
-}  // namespace ftwire::planning_service
+}  // namespace ftwire::learning
