@@ -20,6 +20,7 @@
 #include "ftwire/dds/publisher.hpp"
 #include "ftwire/dds/subscriber.hpp"
 #include "ftwire/dds/topics.hpp"
+#include "ftwire/geometry/polyline.hpp"
 #include "ftwire/planning/problem.hpp"
 #include "ftwire/rod/forward.hpp"
 #include "ftwire/rod/metric.hpp"
@@ -68,6 +69,21 @@ double max_point_distance(const std::vector<Vec3>& p, const std::vector<Vec3>& q
   double d = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) d = std::max(d, (p[k] - q[k]).norm());
   return d;
+}
+
+constexpr int kPoints20 = 20;  // the point count of the resampling check (the SnCAE's m below)
+
+TEST(PlanGoalEncoder, ResampleEqualArcMatchesTheWireAt20Points) {
+  const planning::Problem open =
+      planning::load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/open.yaml");
+  std::string error;
+  const auto r = geometry::resample_equal_arc(shape_of(open.wire, open.goal, 50), kPoints20, error);
+  ASSERT_TRUE(r) << error;
+  // The 50-point polyline is 0.1 mm or so shorter than the wire: resampling it by its own arc
+  // length lands within 1 mm of the wire's points at t_k = k·L/(m−1).
+  EXPECT_LT(max_point_distance(*r, shape_of(open.wire, open.goal, kPoints20)), 1e-3);
+  EXPECT_FALSE(geometry::resample_equal_arc({Vec3::Zero()}, kPoints20, error));
+  EXPECT_FALSE(geometry::resample_equal_arc({Vec3::Zero(), Vec3::Zero()}, kPoints20, error));
 }
 
 #ifdef FTWIRE_HAVE_LEARNING
@@ -172,19 +188,6 @@ PlanRequest shape_request(std::uint64_t id, const planning::Problem& p, const co
   q.time_limit(10.0);
   q.waypoints(10);
   return q;
-}
-
-TEST(PlanGoalEncoder, ResampleEqualArcMatchesTheWireAtTheModelsPoints) {
-  const planning::Problem open =
-      planning::load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/open.yaml");
-  std::string error;
-  const auto r = geometry::resample_equal_arc(shape_of(open.wire, open.goal, 50), kModelPoints, error);
-  ASSERT_TRUE(r) << error;
-  // The 50-point polyline is 0.1 mm or so shorter than the wire: resampling it by its own arc
-  // length lands within 1 mm of the wire's points at t_k = k·L/(m−1).
-  EXPECT_LT(max_point_distance(*r, shape_of(open.wire, open.goal, kModelPoints)), 1e-3);
-  EXPECT_FALSE(geometry::resample_equal_arc({Vec3::Zero()}, kModelPoints, error));
-  EXPECT_FALSE(geometry::resample_equal_arc({Vec3::Zero(), Vec3::Zero()}, kModelPoints, error));
 }
 
 TEST(PlanGoalEncoder, ShapeGoalIsPlannedToTheEncodersWrench) {
