@@ -119,6 +119,43 @@ bool finite_points(const std::vector<Vec3>& p) {
   return std::all_of(p.begin(), p.end(), [](const Vec3& x) { return x.allFinite(); });
 }
 
+/// Early stopping on the validation loss of every epoch: keeps a copy of the best epoch's
+/// parameters and puts them back at the end (every kind trains through it).
+class EarlyStopping {
+ public:
+  explicit EarlyStopping(int patience) : patience_(patience) {}
+  /// Takes the validation loss of `epoch`; false and a one-line `error` when it is not finite.
+  bool update(int epoch, double val, const torch::nn::Module& net, std::string& error) {
+    if (!std::isfinite(val)) {
+      error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
+      return false;
+    }
+    if (val < best_) {
+      best_ = val;
+      best_epoch_ = epoch;
+      params_.clear();
+      for (const auto& p : net.parameters()) params_.push_back(p.detach().clone());
+    }
+    return true;
+  }
+  /// No better epoch for `patience` epochs.
+  [[nodiscard]] bool done(int epoch) const { return epoch - best_epoch_ >= patience_; }
+  /// The best epoch's parameters back into `net`.
+  void restore(torch::nn::Module& net) const {
+    torch::NoGradGuard g;
+    auto params = net.parameters();
+    for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(params_[i]);
+  }
+  [[nodiscard]] int best_epoch() const { return best_epoch_; }
+  [[nodiscard]] double best_loss() const { return best_; }
+
+ private:
+  int patience_;
+  double best_ = std::numeric_limits<double>::infinity();
+  int best_epoch_ = 0;
+  std::vector<torch::Tensor> params_;
+};
+
 }  // namespace
 
 std::string kind_name(ModelKind k) {
@@ -463,9 +500,8 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     std::mt19937_64 rng(o.seed);
     std::vector<std::int64_t> perm(n_train);
     for (std::size_t i = 0; i < n_train; ++i) perm[i] = static_cast<std::int64_t>(i);
-    double best = std::numeric_limits<double>::infinity();
-    std::vector<torch::Tensor> best_params;
-    int best_epoch = 0, epoch = 0;
+    EarlyStopping stopping(o.patience);
+    int epoch = 0;
     for (epoch = 1; epoch <= o.epochs; ++epoch) {
       for (std::size_t i = n_train - 1; i > 0; --i)
         std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
@@ -482,24 +518,11 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
         ++batches;
       }
       const double val = validation();
-      if (!std::isfinite(val)) {
-        error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
-        return nullptr;
-      }
-      if (val < best) {
-        best = val;
-        best_epoch = epoch;
-        best_params.clear();
-        for (const auto& p : net.parameters()) best_params.push_back(p.detach().clone());
-      }
+      if (!stopping.update(epoch, val, net, error)) return nullptr;
       if (o.progress) o.progress(epoch, o.epochs, train_sum / static_cast<double>(batches), val);
-      if (epoch - best_epoch >= o.patience) break;
+      if (stopping.done(epoch)) break;
     }
-    {
-      torch::NoGradGuard g;
-      auto params = net.parameters();
-      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best_params[i]);
-    }
+    stopping.restore(net);
     auto model = std::unique_ptr<Model>(new Model(std::move(impl)));
 
     // Validation error of the kept weights in mm, the metric of `ftwire estimate` when markers exist.
@@ -521,7 +544,7 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     }
     const auto summary = estimation::summarise_errors(errs);
     report.epochs = std::min(epoch, o.epochs);
-    report.best_epoch = best_epoch;
+    report.best_epoch = stopping.best_epoch();
     report.train_samples = n_train;
     report.val_samples = n_val;
     report.val_median_mm = summary.median;
@@ -529,12 +552,12 @@ std::unique_ptr<Model> Model::train(const TrainingSet& data, const TrainOptions&
     auto& mj = model->impl_->meta;
     mj["training"] = {{"seed", o.seed},
                       {"epochs", report.epochs},
-                      {"best_epoch", best_epoch},
+                      {"best_epoch", stopping.best_epoch()},
                       {"train_samples", n_train},
                       {"val_samples", n_val},
                       {"val_fraction", o.val_fraction},
                       {"val_median_mm", report.val_median_mm},
-                      {"val_loss", best},
+                      {"val_loss", stopping.best_loss()},
                       {"batch", o.batch},
                       {"learning_rate", o.learning_rate},
                       {"weight_decay", o.weight_decay},
@@ -867,9 +890,8 @@ std::unique_ptr<Model> Model::train_pose(const TrainingSet& data, const TrainOpt
     std::mt19937_64 rng(o.seed);
     std::vector<std::int64_t> perm(n_train);
     for (std::size_t i = 0; i < n_train; ++i) perm[i] = static_cast<std::int64_t>(i);
-    double best = std::numeric_limits<double>::infinity();
-    std::vector<torch::Tensor> best_params;
-    int best_epoch = 0, epoch = 0;
+    EarlyStopping stopping(o.patience);
+    int epoch = 0;
     for (epoch = 1; epoch <= o.epochs; ++epoch) {
       for (std::size_t i = n_train - 1; i > 0; --i)
         std::swap(perm[i], perm[rng() % (i + 1)]);  // Fisher–Yates
@@ -891,24 +913,11 @@ std::unique_ptr<Model> Model::train_pose(const TrainingSet& data, const TrainOpt
         torch::NoGradGuard g;
         val = loss_of(Xv, Pv, Rv).item<double>();
       }
-      if (!std::isfinite(val)) {
-        error = "training diverged (validation loss not finite at epoch " + std::to_string(epoch) + ")";
-        return nullptr;
-      }
-      if (val < best) {
-        best = val;
-        best_epoch = epoch;
-        best_params.clear();
-        for (const auto& p : net.parameters()) best_params.push_back(p.detach().clone());
-      }
+      if (!stopping.update(epoch, val, net, error)) return nullptr;
       if (o.progress) o.progress(epoch, o.epochs, train_sum / static_cast<double>(batches), val);
-      if (epoch - best_epoch >= o.patience) break;
+      if (stopping.done(epoch)) break;
     }
-    {
-      torch::NoGradGuard g;
-      auto params = net.parameters();
-      for (std::size_t i = 0; i < params.size(); ++i) params[i].copy_(best_params[i]);
-    }
+    stopping.restore(net);
     net.eval();
     auto model = std::unique_ptr<Model>(new Model(std::move(impl)));
 
@@ -922,7 +931,7 @@ std::unique_ptr<Model> Model::train_pose(const TrainingSet& data, const TrainOpt
       rot_deg.push_back(rotation_angle_deg(b.linear(), data.poses[i].linear()));
     }
     report.epochs = std::min(epoch, o.epochs);
-    report.best_epoch = best_epoch;
+    report.best_epoch = stopping.best_epoch();
     report.train_samples = n_train;
     report.val_samples = n_val;
     report.val_median_mm = estimation::summarise_errors(pos_mm).median;
@@ -931,13 +940,13 @@ std::unique_ptr<Model> Model::train_pose(const TrainingSet& data, const TrainOpt
     auto& mj = model->impl_->meta;
     mj["training"] = {{"seed", o.seed},
                       {"epochs", report.epochs},
-                      {"best_epoch", best_epoch},
+                      {"best_epoch", stopping.best_epoch()},
                       {"train_samples", n_train},
                       {"val_samples", n_val},
                       {"val_fraction", o.val_fraction},
                       {"val_median_mm", report.val_median_mm},
                       {"val_median_deg", report.val_median_deg},
-                      {"val_loss", best},
+                      {"val_loss", stopping.best_loss()},
                       {"batch", o.batch},
                       {"learning_rate", o.learning_rate},
                       {"weight_decay", o.weight_decay},
