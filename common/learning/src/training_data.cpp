@@ -200,6 +200,23 @@ std::optional<std::string> build_training_set(const std::string& csv, const esti
   return std::nullopt;
 }
 
+std::optional<std::string> check_calibration(const nlohmann::json& meta, const std::string& calibration) {
+  const nlohmann::json& cal = meta.contains("calibration") ? meta["calibration"] : nlohmann::json(nullptr);
+  if (!cal.is_object()) {
+    if (calibration.empty()) return std::nullopt;
+    return "--calibration: the model was trained on the uncalibrated wrench (leave it out)";
+  }
+  const std::string file = cal.value("file", "?");
+  if (calibration.empty())
+    return "the model was trained on the wrench calibrated by '" + file + "': pass --calibration";
+  const auto hash = hash_file(calibration);
+  if (!hash) return "--calibration: cannot read '" + calibration + "'";
+  if (*hash != cal.value("hash", ""))
+    return "--calibration: '" + calibration + "' differs from the model's training calibration '" + file +
+           "'";
+  return std::nullopt;
+}
+
 std::optional<std::string> hash_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;

@@ -87,24 +87,6 @@ rod::WireParams wire_params(const Options& o) {
 }
 
 #ifdef FTWIRE_HAVE_LEARNING
-/// A learned model's input is the wrench calibrated as in training: refuses a --calibration
-/// other than the one recorded in the model (by content hash), or a missing one.
-void check_model_calibration(const nlohmann::json& meta, const std::string& calibration) {
-  const nlohmann::json& cal = meta.contains("calibration") ? meta["calibration"] : nlohmann::json(nullptr);
-  if (!cal.is_object()) {
-    if (!calibration.empty())
-      throw BadInput("--calibration: the model was trained on the uncalibrated wrench (leave it out)");
-    return;
-  }
-  const std::string file = cal.value("file", "?");
-  if (calibration.empty())
-    throw BadInput("the model was trained on the wrench calibrated by '" + file + "': pass --calibration");
-  const auto hash = learning::hash_file(calibration);
-  if (!hash) throw BadInput("--calibration: cannot read '" + calibration + "'");
-  if (*hash != cal.value("hash", ""))
-    throw BadInput("--calibration: '" + calibration + "' differs from the model's training calibration '" +
-                   file + "'");
-}
 #endif
 
 /// Number or null for the JSON summary.
@@ -162,7 +144,7 @@ int run(const Options& o) {
       throw BadInput("--gravity/--rho-a: a learned model carries its physics backend");
     auto lb = learning::LearnedBackend::load(o.model_file, so, error);
     if (!lb) throw BadInput(error);
-    check_model_calibration(lb->learned().metadata(), o.calibration);
+    if (auto e = learning::check_calibration(lb->learned().metadata(), o.calibration)) throw BadInput(*e);
     params = lb->params();
     backend = std::move(lb);
 #endif

@@ -264,25 +264,6 @@ int train(const Options& o) {
   return 0;
 }
 
-/// A learned model's input is the wrench calibrated as in training (as `ftwire estimate`): refuses
-/// a --calibration other than the one recorded in the model (by content hash), or a missing one.
-void check_model_calibration(const nlohmann::json& meta, const std::string& calibration) {
-  const nlohmann::json& cal = meta.contains("calibration") ? meta["calibration"] : nlohmann::json(nullptr);
-  if (!cal.is_object()) {
-    if (!calibration.empty())
-      throw BadInput("--calibration: the model was trained on the uncalibrated wrench (leave it out)");
-    return;
-  }
-  const std::string file = cal.value("file", "?");
-  if (calibration.empty())
-    throw BadInput("the model was trained on the wrench calibrated by '" + file + "': pass --calibration");
-  const auto hash = learning::hash_file(calibration);
-  if (!hash) throw BadInput("--calibration: cannot read '" + calibration + "'");
-  if (*hash != cal.value("hash", ""))
-    throw BadInput("--calibration: '" + calibration + "' differs from the model's training calibration '" +
-                   file + "'");
-}
-
 /// {"median", "p90", "max"} of `v`.
 nlohmann::ordered_json summary_json(const std::vector<double>& v) {
   const auto s = estimation::summarise_errors(v);
@@ -298,7 +279,7 @@ int eval_lambda(const EvalOptions& o) {
   std::string error;
   const auto model = learning::Model::load(o.model, error, learning::ModelKind::kLambda);
   if (!model) throw BadInput(error);
-  check_model_calibration(model->metadata(), o.calibration);
+  if (auto e = learning::check_calibration(model->metadata(), o.calibration)) throw BadInput(*e);
   std::unique_ptr<sensing::Calibration> calibration;
   if (!o.calibration.empty()) {
     calibration = sensing::load_calibration(o.calibration, error);

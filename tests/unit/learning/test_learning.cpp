@@ -349,6 +349,28 @@ TEST(LearningData, BadTrainingSetsAreRefused) {
 }
 
 // The curve-point reader of the training data: the p columns of a small CSV, torn rows refused.
+TEST(LearningData, CalibrationMustBeTheModelsOwn) {
+  const std::string cal = temp_path("cal_a.json"), other = temp_path("cal_b.json");
+  std::ofstream(cal) << "{\"a\": 1}\n";
+  std::ofstream(other) << "{\"a\": 2}\n";
+  const auto hash = hash_file(cal);
+  ASSERT_TRUE(hash);
+  ASSERT_NE(*hash, *hash_file(other)) << "one byte differs: the hash must differ";
+  const nlohmann::json raw = {{"kind", "fcnn"}};
+  const nlohmann::json calibrated = {{"calibration", {{"file", "cal_a.json"}, {"hash", *hash}}}};
+  EXPECT_FALSE(check_calibration(raw, ""));
+  EXPECT_FALSE(check_calibration(calibrated, cal));
+  const auto expect = [](const std::optional<std::string>& e, const std::string& part) {
+    ASSERT_TRUE(e) << "refused: " << part;
+    EXPECT_NE(e->find(part), std::string::npos) << *e;
+    EXPECT_EQ(e->find('\n'), std::string::npos) << *e;
+  };
+  expect(check_calibration(raw, cal), "uncalibrated wrench");
+  expect(check_calibration(calibrated, ""), "pass --calibration");
+  expect(check_calibration(calibrated, other), "differs from the model's training calibration 'cal_a.json'");
+  expect(check_calibration(calibrated, temp_path("missing.json")), "cannot read");
+}
+
 TEST(LearningData, ReadsCurvePointsAndRefusesTornRows) {
   const std::string path = temp_path("curve.csv");
   std::ofstream(path)

@@ -67,4 +67,9 @@ std::optional<std::string> build_pose_training_set(const std::string& csv,
 /// nothing if the file cannot be read.
 std::optional<std::string> hash_file(const std::string& path);
 
+/// A model's input is the wrench calibrated as in training: checks that `calibration` (a
+/// calibration file path, "" for none) is the one recorded in the model's metadata (by content
+/// hash, hash_file). A one-line error (naming the option --calibration) otherwise.
+std::optional<std::string> check_calibration(const nlohmann::json& meta, const std::string& calibration);
+
 }  // namespace ftwire::learning
