@@ -62,6 +62,7 @@ ArmConfig read_arm_config(const config::Config& s) {
                 "workspace_min",
                 "workspace_max",
                 "workspace_enabled",
+                "max_reach",
                 "check_stability",
                 "stability_recovery",
                 "prediction",
@@ -113,6 +114,7 @@ ArmConfig read_arm_config(const config::Config& s) {
   if ((k.workspace.min.array() >= k.workspace.max.array()).any()) {
     throw s.error("workspace_max", "must exceed workspace_min on every axis");
   }
+  k.max_reach = s.number("max_reach", k.max_reach, 0.01, 1.0);
   k.check_stability = s.get<bool>("check_stability", k.check_stability);
   k.stability_recovery = s.get<bool>("stability_recovery", k.stability_recovery);
   const auto pred = s.get<std::string>("prediction", "linear");

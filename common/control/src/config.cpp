@@ -43,6 +43,9 @@ std::optional<std::string> ControllerConfig::validate() const {
       return "workspace box needs finite min < max on every axis";
     }
   }
+  if (!(std::isfinite(max_reach) && max_reach > 0.0 && max_reach <= 1.0)) {
+    return "max reach must be in (0, 1] of L (got " + num(max_reach) + ")";
+  }
   if (open_loop_points < 2) {
     return "open-loop points must be >= 2 (got " + std::to_string(open_loop_points) + ")";
   }

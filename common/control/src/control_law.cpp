@@ -49,6 +49,13 @@ Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_ta
   return s;
 }
 
+Step shortened(Step step, double factor) {
+  step.twist *= factor;
+  step.scale *= factor;
+  step.predicted_a = step.measured_a + factor * (step.predicted_a - step.measured_a);
+  return step;
+}
+
 Pose next_pose(const Pose& b, const Vec6& twist) { return b * geometry::exp_se3(twist); }
 
 }  // namespace ftwire::control

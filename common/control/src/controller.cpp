@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ftwire/control/step_limits.hpp"
 #include "ftwire/rod/metric.hpp"
 
 namespace ftwire::control {
@@ -154,13 +155,27 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a, const std::
   const double shrink = sigma_along(a, target, a_cov);
   const double keep = to_target > 0.0 ? std::max(0.0, 1.0 - shrink / to_target) : 0.0;
   const Vec6 resolved = a + keep * (target - a);
-  const Step s = compute_step(model_, a, resolved, effective_.gain, effective_.limits, effective_.loading);
+  Step s = compute_step(model_, a, resolved, effective_.gain, effective_.limits, effective_.loading);
   if (!s.ok) {
     d.action = Action::kFailed;
     d.reason = StopReason::kModel;
     d.detail = s.error;
     return finish(d);
   }
+  const double reach_m = effective_.max_reach * model_.L;
+  const double r = reach_scale(commanded_, s.twist, reach_m);
+  if (r < kMinReachStep) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "beyond reach: the step would put the gripper %.4f m from the base, the wire allows %.4f m "
+                  "(max_reach), and %.2g of it stays within",
+                  next_pose(commanded_, s.twist).translation().norm(), reach_m, r);
+    d.action = Action::kStopped;
+    d.reason = StopReason::kWorkspace;
+    d.detail = buf;
+    return finish(d);
+  }
+  if (r < 1.0) s = shortened(s, r);
   d.twist = s.twist;
   d.scale = s.scale;
   d.target = next_pose(commanded_, s.twist);
@@ -205,7 +220,8 @@ Decision TaskController::update_open(const Pose& b, const Vec6& a) {
     return finish(d);
   }
   d.target = open_loop_.poses[waypoint_];
-  const Verdict v = check_workspace(effective_.workspace, d.target);
+  Verdict v = check_workspace(effective_.workspace, d.target);
+  if (v.ok()) v = check_reach(effective_.max_reach * model_.L, d.target);
   if (!v.ok()) {
     d.action = Action::kStopped;
     d.reason = v.reason;

@@ -58,6 +58,16 @@ Verdict check_workspace(const WorkspaceBox& box, const Pose& target) {
   return {};
 }
 
+Verdict check_reach(double reach_m, const Pose& target) {
+  if (!target.matrix().allFinite()) return {StopReason::kWorkspace, "target pose is not finite"};
+  const double d = target.translation().norm();
+  if (d <= reach_m) return {};
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "beyond reach: target %.4f m from the base, the wire allows %.4f m (max_reach)", d, reach_m);
+  return {StopReason::kWorkspace, buf};
+}
+
 Verdict check_predicted_stability(const rod::WireParams& p, const Step& step, Prediction how,
                                   const Loading& load, bool recover) {
   Vec6 a = step.predicted_a;

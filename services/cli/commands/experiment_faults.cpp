@@ -607,8 +607,10 @@ void FaultExperiment::run_seed(std::uint64_t seed,
                   w.c.x(), w.c.y(), w.c.z(), w.L, static_cast<unsigned long long>(seed));
     cfg.plan_section = plan_cfg;
     // A kill can leave the wire where the model calls it unstable: the resume steps out of it.
-    cfg.arm_section = "{samples: 10, tolerance: 0.05, max_steps: 60, stability_recovery: true" +
-                      (opt_.arm_config.empty() ? std::string() : ", " + opt_.arm_config) + "}";
+    // Steps stop short of the simulated arm's reach (0.98·L) instead of being refused by it.
+    cfg.arm_section =
+        "{samples: 10, tolerance: 0.05, max_steps: 60, stability_recovery: true, max_reach: 0.97" +
+        (opt_.arm_config.empty() ? std::string() : ", " + opt_.arm_config) + "}";
     sys.write_config(cfg);
     sys.connect([this](const wire_msgs::msg::WireState& s) { obs_.wire_state(s); });
     const auto& p = sys.participant();

@@ -427,6 +427,63 @@ TEST(TaskController, WorkspaceBoxStopsTheStepThatWouldLeaveIt) {
   EXPECT_GE(out.steps, 1);
 }
 
+TEST(TaskController, ReachShortensTheStepThatWouldPullTheWireTautAndStopsThere) {
+  // A goal whose gripper pose lies farther from the base than max_reach·L: the controller walks
+  // up to the reach, never past it, and stops there with a reason instead of commanding a pose
+  // the wire does not allow.
+  const auto pairs = stable_pairs(40, 7);
+  const Pair* pick = nullptr;
+  double d0 = 0.0;
+  double dg = 0.0;
+  for (const Pair& p : pairs) {
+    d0 = rod::forward(kWire, p.start).tip.translation().norm();
+    dg = rod::forward(kWire, p.goal).tip.translation().norm();
+    if (dg - d0 > 0.1) {
+      pick = &p;
+      break;
+    }
+  }
+  ASSERT_NE(pick, nullptr) << "no pair whose goal lies 0.1 m farther out than its start";
+  ControllerConfig cfg;
+  const double reach_m = 0.5 * (d0 + dg);
+  cfg.max_reach = reach_m / kWire.L;
+  ExactModelPlant plant(kWire, pick->start);
+  TaskController ctl(kWire, cfg);
+  TaskSpec task;
+  task.goal = pick->goal;
+  double farthest = 0.0;
+  int shortened = 0;
+  const auto out = run_task(ctl, plant, task, [&](const Decision& d) {
+    if (d.action != Action::kMove) return;
+    farthest = std::max(farthest, d.target.translation().norm());
+    if (d.target.translation().norm() > reach_m - 1e-6) ++shortened;
+  });
+  EXPECT_FALSE(out.succeeded());
+  EXPECT_LE(farthest, reach_m + 1e-12) << "a command past the reach went out";
+  EXPECT_GT(farthest, reach_m - 1e-6) << "the steps were refused, not shortened to the reach";
+  EXPECT_GE(shortened, 1);
+  EXPECT_TRUE(out.reason == StopReason::kWorkspace || out.reason == StopReason::kBudget) << out.detail;
+  if (out.reason == StopReason::kWorkspace) {
+    EXPECT_NE(out.detail.find("beyond reach"), std::string::npos) << out.detail;
+  }
+  // The same goal without the reach bound is reached: the bound, not the goal, stopped it.
+  ControllerConfig free_cfg;
+  free_cfg.max_reach = 1.0;
+  ExactModelPlant plant2(kWire, pick->start);
+  TaskController ctl2(kWire, free_cfg);
+  const auto out2 = run_task(ctl2, plant2, task);
+  EXPECT_TRUE(out2.succeeded()) << out2.detail;
+  // An open-loop pose beyond the reach is refused, not sent.
+  TaskSpec open = task;
+  open.mode = Mode::kOpenLoop;
+  ExactModelPlant plant3(kWire, pick->start);
+  TaskController ctl3(kWire, cfg);
+  const auto out3 = run_task(ctl3, plant3, open);
+  EXPECT_EQ(out3.reason, StopReason::kWorkspace) << out3.detail;
+  EXPECT_NE(out3.detail.find("beyond reach"), std::string::npos) << out3.detail;
+  EXPECT_LE(plant3.pose().translation().norm(), reach_m + 1e-12);
+}
+
 TEST(TaskController, BadInputsAreRefusedWithAClearError) {
   const Vec6 a0 = from_hat(0.2, 1.0, -0.5, 1.0, 3.0, -2.0);
   ExactModelPlant plant(kWire, a0);
@@ -464,6 +521,12 @@ TEST(TaskController, BadInputsAreRefusedWithAClearError) {
   bad.gain = -1.0;
   ASSERT_TRUE(bad.validate());
   EXPECT_NE(bad.validate()->find("gain"), std::string::npos);
+  for (double reach : {0.0, -0.5, 1.5, static_cast<double>(NAN)}) {
+    ControllerConfig r;
+    r.max_reach = reach;
+    ASSERT_TRUE(r.validate()) << reach;
+    EXPECT_NE(r.validate()->find("max reach"), std::string::npos) << *r.validate();
+  }
   TaskController bad_ctl(kWire, bad);
   TaskSpec ok_task;
   ok_task.goal = a0;

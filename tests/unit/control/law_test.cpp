@@ -39,6 +39,31 @@ TEST(StepLimits, ScaleKeepsDirectionAndMeetsTheBindingLimitExactly) {
   EXPECT_EQ(limit_scale(Vec6::Constant(NAN), lim), 0.0);
 }
 
+TEST(StepLimits, ReachScaleMatchesTheClosedFormAndNeverLetsTheGripperGoFartherOut) {
+  // Pure translation along the body x axis of a pose at (0.5, 0, 0): 0.5 + 0.2·s ≤ 0.6 → s = 0.5.
+  const Pose b = geometry::Pose(Eigen::Translation3d(0.5, 0.0, 0.0));
+  const Vec6 out = (Vec6() << 0, 0, 0, 0.2, 0, 0).finished();
+  EXPECT_NEAR(reach_scale(b, out, 0.6), 0.5, 1e-8);
+  EXPECT_EQ(reach_scale(b, out, 0.8), 1.0);
+  // Rotated 90° about z: body x is base y, so ‖(0.5, 0.2·s, 0)‖ ≤ 0.52 → s = √(0.52² − 0.25)/0.2.
+  Pose br = b;
+  br.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()).toRotationMatrix();
+  EXPECT_NEAR(reach_scale(br, out, 0.52), std::sqrt(0.52 * 0.52 - 0.25) / 0.2, 1e-8);
+  // A twist with rotation: the shortened target sits on the bound, a little more leaves it.
+  const Vec6 screw = (Vec6() << 0.3, -0.2, 0.5, 0.15, 0.05, -0.04).finished();
+  const double s = reach_scale(b, screw, 0.55);
+  ASSERT_GT(s, 0.0);
+  ASSERT_LT(s, 1.0);
+  EXPECT_LE(next_pose(b, s * screw).translation().norm(), 0.55);
+  EXPECT_GT(next_pose(b, (s + 1e-6) * screw).translation().norm(), 0.55);
+  // Already beyond the reach (0.5 > 0.4): inwards is free, outwards not at all.
+  EXPECT_EQ(reach_scale(b, -out, 0.4), 1.0);
+  EXPECT_LT(reach_scale(b, out, 0.4), 1e-8);
+  EXPECT_EQ(reach_scale(b, Vec6::Constant(NAN), 0.6), 0.0);
+  EXPECT_EQ(reach_scale(b, out, 0.0), 0.0);
+  EXPECT_EQ(reach_scale(b, out, NAN), 0.0);
+}
+
 TEST(ControlLaw, StepIsGainTimesJacobianTimesErrorAndPredictsTheLinearState) {
   const Vec6 a = hat_to_a(0.5, 1.0, -0.5, 2.0, 3.0, -1.0);
   const Vec6 g = hat_to_a(0.3, 1.2, -0.2, 1.0, 3.5, -0.5);

@@ -51,6 +51,9 @@ struct Loading {
   [[nodiscard]] std::optional<std::string> validate() const;
 };
 
+/// A closed-loop step shortened by the reach to less than this fraction of itself stops the task.
+inline constexpr double kMinReachStep = 0.01;
+
 struct ControllerConfig {
   double gain = 0.2;  ///< K in δb = K·J(ã)(a_g − ã); 0 < K < 2 (error × (1 − K) per step)
   StepLimits limits;  ///< per-step bounds on δb
@@ -73,6 +76,14 @@ struct ControllerConfig {
   double waypoint_tolerance = 0.1;  ///< path tracking: advance when within this of a waypoint
   int max_steps = 200;              ///< step budget (gripper commands) of one task
   WorkspaceBox workspace;
+  /// Reach, a fraction of the model's L in (0, 1]: a step whose target pose would put the second
+  /// gripper farther than max_reach·L from the base is shortened to stay within (direction
+  /// kept, step_limits.hpp reach_scale); one that cannot move at all without leaving it (less
+  /// than kMinReachStep of itself) stops the task (`workspace: beyond reach …`). An inextensible
+  /// wire holds its ends at most L apart: the default 1 refuses only what no wire allows (a
+  /// linearised step can aim past L); below 1 keeps the wire off taut (the simulated arm refuses
+  /// beyond 0.98, sim/arm.hpp).
+  double max_reach = 1.0;
   bool check_stability = true;  ///< refuse a step whose predicted configuration is unstable
   /// With check_stability: out of a measured state the model itself calls unstable, accept steps
   /// that move the conjugate point away from the base (safety.hpp). Off by default: near a

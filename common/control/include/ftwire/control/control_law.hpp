@@ -29,6 +29,10 @@ struct Step {
 Step compute_step(const rod::WireParams& p, const Vec6& a_meas, const Vec6& a_target, double gain,
                   const StepLimits& limits, const Loading& load = {});
 
+/// The same step cut to `factor` ∈ [0, 1] of itself: twist, scale and the linear prediction
+/// (ã + s·K·(a_t − ã), linear in s) scaled together, so the safety check judges the step sent.
+Step shortened(Step step, double factor);
+
 /// b_{i+1} = b_i · exp(δb): the commanded pose of the second gripper (base wire frame).
 Pose next_pose(const Pose& b, const Vec6& twist);
 

@@ -17,7 +17,7 @@ enum class StopReason {
   kSnap,         ///< "snap": the wire left its equilibrium (SNAP event, or the plant says so)
   kStale,        ///< "stale": no valid wire state within the timeout
   kUnstable,     ///< "unstable": the predicted next configuration is unstable or singular
-  kWorkspace,    ///< "workspace": the step's target pose leaves the workspace box
+  kWorkspace,    ///< "workspace": the step's target pose leaves the workspace box or the reach
   kBudget,       ///< "budget": step budget used up before ‖a_g − ã‖ < ε
   kModel,        ///< "model": the forward model failed or the feedback is not finite
   kDriver,       ///< "driver": the arm refused or did not execute a command
@@ -36,6 +36,10 @@ struct Verdict {
 
 /// Refuses a target pose b (base wire frame) whose translation leaves the box.
 Verdict check_workspace(const WorkspaceBox& box, const Pose& target);
+
+/// Refuses a target pose b (base wire frame) farther than reach_m (m) from the base: the
+/// inextensible wire does not allow it (ControllerConfig::max_reach).
+Verdict check_reach(double reach_m, const Pose& target);
 
 /// Stability of the configuration a step leads to (model p, measured ã, step from
 /// compute_step()): kLinear evaluates forward(step.predicted_a), kShoot the equilibrium at
