@@ -94,6 +94,16 @@ function(ftwire_sanitizer_regex_warning target)
   endif()
 endfunction()
 
+# ftwire_tsan_fence_warning(<target>): for targets that compile Boost.Asio. GCC 12 with
+# -fsanitize=thread warns (-Wtsan) that the std::atomic_thread_fence inlined from Asio's scheduler
+# is not modelled by TSan: TSan may then report a race that the fence prevents (a false positive,
+# never a missed report in project code). Only in a TSan build, it stays a warning.
+function(ftwire_tsan_fence_warning target)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")
+    target_compile_options(${target} PRIVATE -Wno-error=tsan)
+  endif()
+endfunction()
+
 # ftwire_add_benchmark(<name> SOURCES ... DEPS ...): not a test; run with tests/bench/run.
 function(ftwire_add_benchmark name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})

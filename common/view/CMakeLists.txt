@@ -4,6 +4,7 @@ ftwire_add_library(view
   SOURCES src/foxglove_protocol.cpp src/foxglove_server.cpp src/scene_json.cpp src/live_view.cpp
   DEPS ftwire::dds nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
 target_include_directories(ftwire_view PRIVATE ${CMAKE_BINARY_DIR}/generated)
+ftwire_tsan_fence_warning(ftwire_view)  # Boost.Asio's fences under TSan (cmake/FtwireHelpers.cmake)
 
 # The page, beside the binaries as it is installed (bin/../share/ftwire/web): index.html and
 # view.js from web/, three.js (and its OrbitControls) from npm into vendor/ at build time.
