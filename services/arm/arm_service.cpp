@@ -171,8 +171,9 @@ void ArmService::on_arm_state(const control::DriverState& m) {
     gate_.arm_state(m.moving, m.last_command_id, now);
     // A refused command (out of reach, outside the arm's workspace) ends the task: the controller
     // must not go on integrating commands that the arm does not execute.
-    if (task_active_ && !event_ && last_sent_id_ && m.last_command_id == *last_sent_id_ &&
-        *last_sent_id_ >= task_first_command_id_ && m.status.rfind("refused", 0) == 0) {
+    const std::uint64_t last_sent = last_sent_id_.load();
+    if (task_active_ && !event_ && last_sent != 0 && m.last_command_id == last_sent &&
+        last_sent >= task_first_command_id_ && m.status.rfind("refused", 0) == 0) {
       event_ = Verdict{StopReason::kDriver,
                        "the arm " + m.status + " (command " + std::to_string(m.last_command_id) + ")"};
     }
@@ -325,10 +326,10 @@ void ArmService::run_task(const Request& r) {
                                   cfg_.stale_timeout_s);
     const std::int64_t now = steady_ns();
     gate_.begin(now);
-    if (last_sent_id_) gate_.command_sent(*last_sent_id_, now);  // settle on our last command first
+    const std::uint64_t last_sent = last_sent_id_.load();
+    if (last_sent != 0) gate_.command_sent(last_sent, now);  // settle on our last command first
     event_.reset();
-    task_first_command_id_ =
-        last_sent_id_ ? *last_sent_id_ + 1 : 0;  // a refusal before the task is not its own
+    task_first_command_id_ = last_sent != 0 ? last_sent + 1 : 0;  // a refusal before the task is not its own
     task_active_ = true;
     fb = wait_feedback(lock, r);
     if (std::holds_alternative<control::Vec6>(fb)) rest = {gate_.feedback_covariance(), gate_.samples()};
@@ -455,9 +456,9 @@ control::Feedback ArmService::feedback(const rod::WireParams& model, const contr
 void ArmService::hold() {
   if (auto s = driver_->state()) {
     const std::uint64_t id = next_command_id_++;
+    last_sent_id_.store(id);
     if (!driver_->hold(s->b, id)) spdlog::error("ftwire-arm: hold command {} was not published", id);
     if (ctx_ != nullptr) ctx_->health->count_out();
-    last_sent_id_ = id;
   } else {
     spdlog::warn("ftwire-arm: cannot hold: no ArmState received yet");
   }
@@ -465,9 +466,9 @@ void ArmService::hold() {
 
 std::uint64_t ArmService::send(const control::Pose& target) {
   const std::uint64_t id = next_command_id_++;
+  last_sent_id_.store(id);
   if (!driver_->send(target, id)) spdlog::error("ftwire-arm: GripperCommand {} was not published", id);
   if (ctx_ != nullptr) ctx_->health->count_out();
-  last_sent_id_ = id;
   return id;
 }
 

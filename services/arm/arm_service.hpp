@@ -11,6 +11,7 @@
 #include <wire_msgs/msg/WireParamsPubSubTypes.h>
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -90,7 +91,10 @@ class ArmService : public service::Service {
   /// task waits up to start_timeout for its feedback stream to match instead of stale_timeout.
   bool wire_heard_ = false;
   std::uint64_t next_command_id_ = 1;
-  std::optional<std::uint64_t> last_sent_id_;  ///< worker only
+  /// Id of the last command sent, 0 before the first. Written by the worker (before the command
+  /// goes out, so a refusal can never arrive first), read by the ArmState listener: atomic (a
+  /// data race TSan found when it was a worker-only optional).
+  std::atomic<std::uint64_t> last_sent_id_{0};
 
   std::unique_ptr<dds::Publisher<wire_msgs::msg::TaskStatusPubSubType>> status_pub_;
   std::unique_ptr<control::Driver> driver_;  ///< DdsArmDriver or PoseStampedArmDriver (cfg_.driver.type)

@@ -26,6 +26,7 @@
 #include "ftwire/rod/metric.hpp"
 #include "ftwire/test/child_process.hpp"
 #include "ftwire/test/domains.hpp"
+#include "ftwire/test/time_scale.hpp"
 #include "scene_msg.hpp"
 
 namespace ftwire::test {
@@ -91,7 +92,7 @@ PlanRequest request(std::uint64_t id, const planning::Problem& p, const geometry
   q.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH);
   q.goal_wrench(dds::to_array(goal));
   q.use_latched_scene(true);
-  q.time_limit(5.0);
+  q.time_limit(5.0 * time_scale());  // a sanitizer build plans several times slower
   return q;
 }
 
@@ -142,8 +143,9 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
   ChildProcess service({binary("ftwire-plan"), "--config", write_config(kServiceConfig)});
   ASSERT_TRUE(client.requests->wait_for_readers(1, 20s)) << service.stderr_text();
   ASSERT_TRUE(client.results->wait_for_writers(1, 20s)) << service.stderr_text();
-  // The scene reader is created before the request reader; give the latched sample a moment.
-  std::this_thread::sleep_for(500ms);
+  // The scene reader is created before the request reader; give the latched sample a moment
+  // (longer in a sanitizer build).
+  std::this_thread::sleep_for(500ms * time_scale());
 
   // 1. A goal through post_left of the latched scene: a clear, fast failure, not a timeout.
   {
@@ -167,7 +169,7 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
     ASSERT_TRUE(r->success()) << r->reason();
     EXPECT_EQ(r->planner(), "RRTstar");
     EXPECT_GT(r->planning_time(), 0.0);
-    EXPECT_LT(r->planning_time(), 5.5);
+    EXPECT_LT(r->planning_time(), 5.5 * time_scale());
     std::printf("narrow passage over DDS: %zu waypoints re-validated, planning time %.3f s\n",
                 r->waypoints().size(), r->planning_time());
     expect_waypoints_valid(narrow, *r);

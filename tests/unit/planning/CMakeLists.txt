@@ -2,7 +2,7 @@
 if(TARGET ftwire_rod)
   ftwire_add_gtest(test_planning
     SOURCES test_validity.cpp test_planner.cpp test_loaded_model.cpp
-    DEPS ftwire::planning
+    DEPS ftwire::planning ftwire_test_support
     LABELS unit planning
     TIMEOUT 60)
 endif()

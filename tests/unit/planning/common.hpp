@@ -1,10 +1,10 @@
 #pragma once
 // Shared fixtures: the Nitinol 2 mm, L = 0.82 m scenes of deploy/scenes.
-#include <cstdlib>
 #include <string>
 
 #include "ftwire/planning/planner.hpp"
 #include "ftwire/planning/problem.hpp"
+#include "ftwire/test/time_scale.hpp"
 
 namespace ftwire::planning::test {
 
@@ -12,14 +12,8 @@ inline std::string scene_path(const std::string& name) {
   return std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/" + name + ".yaml";
 }
 
-/// FTWIRE_TEST_TIME_SCALE (environment, set by the asan / tsan test presets; 1 when unset): factor
-/// on the planner's wall-clock budget, since sanitizer builds plan several times slower. The
-/// assertions (a valid path, within the budget) are unchanged.
-inline double time_scale() {
-  const char* s = std::getenv("FTWIRE_TEST_TIME_SCALE");
-  const double v = s != nullptr ? std::strtod(s, nullptr) : 1.0;
-  return v >= 1.0 ? v : 1.0;
-}
+/// The factor on the planner's wall-clock budget in sanitizer builds (tests/support time_scale.hpp).
+using ftwire::test::time_scale;
 
 /// The scene's problem, with its planner time limit scaled by time_scale().
 inline Problem load_scene(const std::string& name) {
