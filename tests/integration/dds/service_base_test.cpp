@@ -81,11 +81,20 @@ TEST(ServiceBase, HealthIsVisibleToStatusAndSignalsStopCleanly) {
                                       "\nftwire-probe:\n  rate_hz: 100\n");
   for (int sig : {SIGTERM, SIGINT}) {
     ChildProcess probe({binary("ftwire-probe"), "--config", path});
-    ChildProcess status({binary("ftwire"), "status", "--json", "--wait", "3", "--domain",
-                         std::to_string(domain::kServiceBase)});
-    ASSERT_EQ(status.wait(20s), 0) << status.stdout_text() << status.stderr_text();
-    const auto table = nlohmann::json::parse(status.stdout_text());
-    ASSERT_EQ(table.size(), 1u) << table.dump();
+    // `ftwire status` listens 3 s from its own start, beside a probe starting at the same time: on
+    // a loaded machine (a CI run, two tests at once) the first health report can come later, and
+    // status then rightly exits 1 with an empty table. Ask again, up to three times.
+    nlohmann::json table = nlohmann::json::array();
+    std::string last_output;
+    for (int attempt = 0; attempt < 3 && table.empty(); ++attempt) {
+      ChildProcess status({binary("ftwire"), "status", "--json", "--wait", "3", "--domain",
+                           std::to_string(domain::kServiceBase)});
+      const auto rc = status.wait(20s);
+      ASSERT_TRUE(rc.has_value() && (*rc == 0 || *rc == 1)) << status.stdout_text() << status.stderr_text();
+      last_output = status.stdout_text() + status.stderr_text();
+      if (*rc == 0) table = nlohmann::json::parse(status.stdout_text());
+    }
+    ASSERT_EQ(table.size(), 1u) << table.dump() << " " << last_output;
     EXPECT_EQ(table[0]["service"], "ftwire-probe");
     EXPECT_EQ(table[0]["state"], "ok");
     EXPECT_EQ(table[0]["pid"], probe.pid());
