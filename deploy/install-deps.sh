@@ -9,7 +9,7 @@
 #   build   compiler, CMake, Fast DDS, fastddsgen, the libraries the services link
 #           (what docker/Dockerfile's build stage installs; also fast-discovery-server; openssl
 #           for deploy/security/make-pki.sh)
-#   torch   LibTorch (FTWIRE_WITH_TORCH=ON; nothing links it today)
+#   torch   LibTorch (FTWIRE_WITH_TORCH=ON: common/learning, the learned models and backend)
 #   lint    clang-format, clang-tidy
 #   test    GoogleTest, Google Benchmark; Node.js and npm (the build fetches the live view's three.js
 #           and the view tests' Foxglove client from the npm registry; an npm that came with another

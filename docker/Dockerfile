@@ -1,7 +1,8 @@
 # ftwire on Debian 12, two stages:
 #   build    the project's own dependency script (group `build`: no LibTorch, no lint or test
 #            tools), then a Release build of the six services and the CLI only (no tests, no
-#            benchmarks, FTWIRE_WITH_TORCH=OFF: nothing links LibTorch today), installed to
+#            benchmarks, FTWIRE_WITH_TORCH=OFF: the image runs the analytic shape backends; the
+#            learned ones say they are unavailable), installed to
 #            /opt/ftwire;
 #   runtime  BASE plus the Debian packages that own the shared libraries the installed binaries
 #            load (found with ldd in the build stage, so the list cannot drift), a non-root user,

@@ -11,5 +11,5 @@ endif()
 ftwire_add_library(estimation
   SOURCES src/shape_backend.cpp src/analytic_backend.cpp src/wire_state_flags.cpp src/loaded_backend.cpp
     src/polyline_distance.cpp src/error_summary.cpp src/sample_ranges.cpp src/marker_pipeline.cpp
-    src/pose_wrench_fusion.cpp src/shape_uncertainty.cpp
+    src/pose_wrench_fusion.cpp src/shape_uncertainty.cpp src/fixed_shape_backend.cpp
   DEPS ftwire::rod ftwire::geometry Eigen3::Eigen Threads::Threads)

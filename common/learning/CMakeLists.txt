@@ -9,7 +9,7 @@ if(NOT FTWIRE_WITH_TORCH OR NOT TARGET ftwire_estimation OR "sensing" IN_LIST FT
 endif()
 ftwire_add_library(learning
   SOURCES src/model.cpp src/learned_backend.cpp src/training_data.cpp src/training_loss.cpp src/goal_encoder.cpp
-    src/rotation_6d.cpp
+    src/rotation_6d.cpp src/pose_model.cpp
   DEPS ftwire::estimation ftwire::sensing ftwire::rod nlohmann_json::nlohmann_json
   PRIVATE_DEPS ${TORCH_LIBRARIES})
 # LibTorch's headers as system headers (its code does not pass the project's warnings).

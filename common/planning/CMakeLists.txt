@@ -2,6 +2,7 @@
 ftwire_add_library(planning
   SOURCES src/config.cpp src/state_space.cpp src/validity.cpp src/motion_validator.cpp
           src/planner_factory.cpp src/goal.cpp src/planner.cpp src/problem.cpp src/seeded_rrtstar.cpp
+          src/pose_map.cpp
   DEPS ftwire::collision ftwire::geometry ftwire::ompl Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)
 # Only the rod library's headers are needed by the core (WireModel interface); the analytic model

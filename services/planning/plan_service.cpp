@@ -11,9 +11,11 @@
 #include "ftwire/dds/time.hpp"
 #include "ftwire/dds/topics.hpp"
 #include "ftwire/planning/planner_factory.hpp"
+#include "ftwire/planning/pose_map.hpp"
 #include "scene_msg.hpp"
 #ifdef FTWIRE_HAVE_LEARNING
 #include "ftwire/learning/goal_encoder.hpp"
+#include "ftwire/learning/pose_model.hpp"
 #endif
 
 namespace ftwire::planning_service {
@@ -21,7 +23,8 @@ namespace ftwire::planning_service {
 PlanServiceConfig parse_config(const config::Config& s) {
   s.allow_only({"max_concurrent", "queue_size", "wire_c", "wire_length", "wire_radius", "model_points",
                 "scene_file", "planner", "time_limit", "refine_time", "margin", "motion_resolution",
-                "workspace_radius", "seed", "model", "line_density_kg_m", "gravity_base", "goal_encoder"});
+                "workspace_radius", "seed", "model", "line_density_kg_m", "gravity_base", "goal_encoder",
+                "pose_model"});
   PlanServiceConfig c;
   c.max_concurrent = static_cast<int>(s.number("max_concurrent", c.max_concurrent, 1, 16));
   c.queue_size = static_cast<int>(s.number("queue_size", c.queue_size, 0, 1000));
@@ -48,9 +51,13 @@ PlanServiceConfig parse_config(const config::Config& s) {
     }
   }
   c.goal_encoder = s.get<std::string>("goal_encoder", "");
+  c.pose_model = s.get<std::string>("pose_model", "");
 #ifndef FTWIRE_HAVE_LEARNING
-  if (!c.goal_encoder.empty())
-    throw s.error("goal_encoder",
+  const char* learned = !c.goal_encoder.empty() ? "goal_encoder"
+                        : !c.pose_model.empty() ? "pose_model"
+                                                : nullptr;
+  if (learned != nullptr)
+    throw s.error(learned,
                   "not available in this build (configured without LibTorch: FTWIRE_WITH_TORCH=OFF)");
 #endif
   auto& p = c.planner;
@@ -78,7 +85,8 @@ std::string PlanService::describe() const {
          std::string(dds::topics::kPlanResult) + "; " + std::to_string(cfg_.max_concurrent) +
          " worker(s), queue " + std::to_string(cfg_.queue_size) + ", default planner " +
          cfg_.planner.planner + ", goal shapes by " +
-         (cfg_.goal_encoder.empty() ? "shape fit" : "encoder " + cfg_.goal_encoder);
+         (cfg_.goal_encoder.empty() ? "shape fit" : "encoder " + cfg_.goal_encoder) + ", gripper poses by " +
+         (cfg_.pose_model.empty() ? "the wire model" : "lambda " + cfg_.pose_model);
 }
 
 void PlanService::add_options(CLI::App& app) {
@@ -87,6 +95,18 @@ void PlanService::add_options(CLI::App& app) {
          "requests planned concurrently (overrides ftwire-plan.max_concurrent)")
       ->check(CLI::Range(1, 16));
 }
+
+namespace {
+/// A learned model trained on another wire than the configured one still works for that wire
+/// only: said once at start.
+[[maybe_unused]] void warn_other_wire(const char* key, const rod::WireParams& w, const rod::WireParams& cfg) {
+  if ((w.c - cfg.c).cwiseAbs().maxCoeff() > 0.05 * cfg.c.maxCoeff() || std::abs(w.L - cfg.L) > 0.05 * cfg.L)
+    spdlog::warn(
+        "ftwire-plan: {} was trained on c = ({}, {}, {}) N·m², L = {} m, not the configured wire: "
+        "its answers are for that wire",
+        key, w.c(0), w.c(1), w.c(2), w.L);
+}
+}  // namespace
 
 void PlanService::configure(const config::Config& section) {
   cfg_ = parse_config(section);
@@ -101,14 +121,16 @@ void PlanService::configure(const config::Config& section) {
     std::string error;
     auto e = learning::GoalEncoder::load(cfg_.goal_encoder, error);
     if (!e) throw section.error("goal_encoder", error);
-    const rod::WireParams& w = e->wire();
-    if ((w.c - cfg_.wire.c).cwiseAbs().maxCoeff() > 0.05 * cfg_.wire.c.maxCoeff() ||
-        std::abs(w.L - cfg_.wire.L) > 0.05 * cfg_.wire.L)
-      spdlog::warn(
-          "ftwire-plan: goal_encoder was trained on c = ({}, {}, {}) N·m², L = {} m, not the "
-          "configured wire: its goal wrenches are for that wire",
-          w.c(0), w.c(1), w.c(2), w.L);
+    warn_other_wire("goal_encoder", e->wire(), cfg_.wire);
     encoder_ = std::move(e);
+  }
+  pose_model_.reset();
+  if (!cfg_.pose_model.empty()) {
+    std::string error;
+    auto m = learning::PoseModel::load(cfg_.pose_model, error);
+    if (!m) throw section.error("pose_model", error);
+    warn_other_wire("pose_model", m->wire(), cfg_.wire);
+    pose_model_ = std::move(m);
   }
 #endif
   // OMPL's seed is process-wide and must be set before any OMPL RNG exists (config.hpp).
@@ -267,6 +289,17 @@ PlanService::Result PlanService::serve(const Request& req) {
   auto model = cfg_.model == "loaded" ? planning::make_loaded_rod_model(params, cfg_.line_density_kg_m,
                                                                         cfg_.gravity_base, cfg_.model_points)
                                       : planning::make_rod_model(params, cfg_.model_points);
+#ifdef FTWIRE_HAVE_LEARNING
+  if (pose_model_) {
+    std::shared_ptr<const learning::PoseModel> lambda = pose_model_;
+    model = planning::with_pose_map(
+        std::move(model),
+        [lambda](const geometry::Vec6& a, geometry::Pose& b, std::string& why) {
+          return lambda->pose(a, b, why);
+        },
+        lambda->name());
+  }
+#endif
   // Which goal a shape became: "shape fit" or "encoder sncae FILE" (PlanResult.reason, log).
   std::string goal_source;
   if (shape_goal) {

@@ -10,7 +10,7 @@
 /// on the middleware's thread); when `queue_size` requests are already waiting, a new one is
 /// refused at once with the reason. Each request gets its own WirePlanner (scene and parameters
 /// as of the moment it starts), so workers share nothing but the OMPL RNG (and the goal
-/// encoder, whose calls are serialised).
+/// encoder and pose model, whose calls are serialised).
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/PlanResultPubSubTypes.h>
 #include <wire_msgs/msg/ScenePubSubTypes.h>
@@ -36,6 +36,7 @@
 
 namespace ftwire::learning {
 class GoalEncoder;
+class PoseModel;
 }  // namespace ftwire::learning
 
 namespace ftwire::planning_service {
@@ -57,6 +58,11 @@ struct PlanServiceConfig {
   /// encoded to its goal wrench by the model's encoder (learning/goal_encoder.hpp) instead of the shape fit
   /// of the wire model. Empty: the shape fit. Needs LibTorch.
   std::string goal_encoder;
+  /// A model file of kind lambda (`ftwire learn train --model lambda`): the second gripper's pose
+  /// b of every state is then Λ(a) (learning/pose_model.hpp, planning::with_pose_map) instead of
+  /// the wire model's Γ(a), for the workspace test, the gripper shapes' collision test and the
+  /// waypoints' b. Empty: Γ(a). Needs LibTorch.
+  std::string pose_model;
   planning::PlannerConfig planner;  ///< planner defaults (planner, time_limit, margin, workspace, ...)
 };
 
@@ -90,7 +96,8 @@ class PlanService final : public service::Service {
   void reply(Result r, const Request& req);
 
   PlanServiceConfig cfg_;
-  std::shared_ptr<const learning::GoalEncoder> encoder_;  // goal_encoder, nullptr without
+  std::shared_ptr<const learning::GoalEncoder> encoder_;   // goal_encoder, nullptr without
+  std::shared_ptr<const learning::PoseModel> pose_model_;  // pose_model, nullptr without
   std::optional<int> flag_max_concurrent_;
   service::Context* ctx_ = nullptr;
 

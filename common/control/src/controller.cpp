@@ -165,14 +165,13 @@ Decision TaskController::update_closed(const Pose& b, const Vec6& a, const std::
   const double reach_m = effective_.max_reach * model_.L;
   const double r = reach_scale(commanded_, s.twist, reach_m);
   if (r < kMinReachStep) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf,
-                  "beyond reach: the step would put the gripper %.4f m from the base, the wire allows %.4f m "
-                  "(max_reach), and %.2g of it stays within",
-                  next_pose(commanded_, s.twist).translation().norm(), reach_m, r);
+    // The unshortened step's target states the refusal; the fraction that fits says why it stops.
+    const Verdict far = check_reach(reach_m, next_pose(commanded_, s.twist));
+    char tail[64];
+    std::snprintf(tail, sizeof tail, "; %.2g of the step stays within", r);
     d.action = Action::kStopped;
     d.reason = StopReason::kWorkspace;
-    d.detail = buf;
+    d.detail = (far.ok() ? std::string("beyond reach") : far.detail) + tail;
     return finish(d);
   }
   if (r < 1.0) s = shortened(s, r);

@@ -1,7 +1,8 @@
 /// `ftwire estimate`: how right is the shape estimated from the F/T alone? One evaluation for
 /// every shape backend on a recording in the shared/data layout (issue #14, item 1).
 ///
-///   ftwire estimate --from CSV --backend analytic|loaded|learned [--model FILE]
+///   ftwire estimate --from CSV --backend analytic|loaded|learned|mean [--model FILE]
+///                   [--mean-of CSV [--mean-range FIRST:LAST]]
 ///                   [--calibration FILE] [--wire PRESET | --c c1,c2,c3 --length L]
 ///                   [--gravity gx,gy,gz --rho-a X] [--range FIRST:LAST] [--points M] [--out FILE]
 ///
@@ -13,7 +14,11 @@
 /// `loaded` the rod under its weight ρA·g with g the constant --gravity (m/s², BASE WIRE frame)
 /// and ρA = --rho-a (kg/m), `learned` a model of `ftwire learn train` (--model FILE; it carries its
 /// wire parameters and, for the hybrid, its physics backend; --calibration must be the one it was
-/// trained with; unavailable, exit 2, in a build without LibTorch).
+/// trained with; unavailable, exit 2, in a build without LibTorch), `mean` the null model: one
+/// fixed shape whatever the wrench, the pointwise mean of the curve points p0..p<m−1> of
+/// --mean-of CSV (the rows in --mean-range, e.g. the training samples), resampled to M points at
+/// equal arc length (estimation/fixed_shape_backend.hpp; what a learned model must beat; like
+/// `learned`, only in a build with LibTorch, whose training-data reader it uses).
 ///
 /// --range FIRST:LAST keeps the rows whose `sample` index is in [FIRST, LAST] (e.g. 755:942 for
 /// the out-of-sample block of shared/data/nitinol-2mm-820; several ranges: 0:150,302:754). --out writes one
@@ -37,6 +42,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -47,10 +53,12 @@
 #include "command_registry.hpp"
 #include "commands/wire_options.hpp"
 #include "ftwire/estimation/error_summary.hpp"
+#include "ftwire/estimation/fixed_shape_backend.hpp"
 #include "ftwire/estimation/polyline_distance.hpp"
 #include "ftwire/estimation/sample_ranges.hpp"
 #include "ftwire/estimation/shape_backend.hpp"
 #include "ftwire/estimation/wire_state_flags.hpp"
+#include "ftwire/geometry/polyline.hpp"
 #ifdef FTWIRE_HAVE_LEARNING
 #include "ftwire/learning/learned_backend.hpp"
 #include "ftwire/learning/training_data.hpp"
@@ -71,6 +79,8 @@ struct Options {
   std::string from;
   std::string backend;
   std::string model_file;
+  std::string mean_of;
+  std::string mean_range_text;
   std::string calibration;
   std::string wire_preset;
   std::string c_text;
@@ -87,6 +97,36 @@ rod::WireParams wire_params(const Options& o) {
 }
 
 #ifdef FTWIRE_HAVE_LEARNING
+/// The null model of --backend mean: the pointwise mean of the curve points of `o.mean_of` (rows
+/// in --mean-range), resampled to `points` at equal arc length.
+std::unique_ptr<estimation::ShapeBackend> mean_shape_backend(const Options& o, const rod::WireParams& params,
+                                                             int points) {
+  estimation::SampleRanges range;
+  if (auto e = estimation::SampleRanges::parse(o.mean_range_text, range))
+    throw BadInput("--mean-range: " + *e);
+  std::map<std::int64_t, std::vector<geometry::Vec3>> curves;
+  if (auto e = learning::read_curve_points(o.mean_of, curves)) throw BadInput("--mean-of: " + *e);
+  std::vector<geometry::Vec3> mean;
+  std::size_t n = 0;
+  for (const auto& [index, pts] : curves) {
+    if (!range.contains(index)) continue;
+    if (mean.empty()) mean.assign(pts.size(), geometry::Vec3::Zero());
+    bool finite = true;
+    for (const auto& x : pts) finite = finite && x.allFinite();
+    if (!finite) continue;  // a sample whose curve fit failed
+    for (std::size_t k = 0; k < pts.size(); ++k) mean[k] += pts[k];
+    ++n;
+  }
+  if (n == 0)
+    throw BadInput("--mean-of: '" + o.mean_of + "': no sample with finite curve points" +
+                   (o.mean_range_text.empty() ? "" : " in --mean-range " + o.mean_range_text));
+  for (auto& x : mean) x /= static_cast<double>(n);
+  std::string error;
+  const auto resampled = geometry::resample_equal_arc(mean, points, error);
+  if (!resampled) throw BadInput("--mean-of: the mean shape: " + error);
+  std::cerr << "ftwire estimate: mean shape of " << n << " samples of " << o.mean_of << "\n";
+  return std::make_unique<estimation::FixedShapeBackend>(*resampled, params);
+}
 #endif
 
 /// Number or null for the JSON summary.
@@ -97,10 +137,22 @@ nlohmann::ordered_json number_or_null(bool have, double v) {
 int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (o.from.empty()) throw BadInput("--from CSV is required");
-  if (o.backend.empty()) throw BadInput("--backend is required: analytic, loaded or learned");
-  if (o.backend != "analytic" && o.backend != "loaded" && o.backend != "learned")
-    throw BadInput("--backend: unknown backend '" + o.backend + "' (expected: analytic, loaded, learned)");
+  if (o.backend.empty()) throw BadInput("--backend is required: analytic, loaded, learned or mean");
+  if (o.backend != "analytic" && o.backend != "loaded" && o.backend != "learned" && o.backend != "mean")
+    throw BadInput("--backend: unknown backend '" + o.backend +
+                   "' (expected: analytic, loaded, learned, mean)");
   const bool learned = o.backend == "learned";
+  const bool mean = o.backend == "mean";
+  if (mean) {
+    if (o.mean_of.empty())
+      throw BadInput("--backend mean needs --mean-of CSV (the training samples' curves)");
+#ifndef FTWIRE_HAVE_LEARNING
+    throw BadInput(
+        "--backend mean: not available in this build (configured without LibTorch: FTWIRE_WITH_TORCH=OFF)");
+#endif
+  } else if (!o.mean_of.empty() || !o.mean_range_text.empty()) {
+    throw BadInput("--mean-of/--mean-range are for --backend mean");
+  }
   if (learned) {
     if (o.model_file.empty()) throw BadInput("--backend learned needs --model FILE (ftwire learn train)");
 #ifndef FTWIRE_HAVE_LEARNING
@@ -147,6 +199,10 @@ int run(const Options& o) {
     if (auto e = learning::check_calibration(lb->learned().metadata(), o.calibration)) throw BadInput(*e);
     params = lb->params();
     backend = std::move(lb);
+#endif
+  } else if (mean) {
+#ifdef FTWIRE_HAVE_LEARNING
+    backend = mean_shape_backend(o, params, so.points);
 #endif
   } else {
     backend = estimation::make_backend(o.backend, params, so, error);
@@ -268,8 +324,11 @@ std::function<int()> setup_estimate(CLI::App& app) {
       "sample (shared/data layout)");
   app.add_option("--from", o->from, "recording CSV (sample, tau_x..f_z in the base wire frame, m<k>_x/y/z)");
   app.add_option("--backend", o->backend,
-                 "shape backend: analytic (gravity-free), loaded (with weight), learned");
+                 "shape backend: analytic (gravity-free), loaded (with weight), learned, mean (null model)");
   app.add_option("--model", o->model_file, "learned backend: model file");
+  app.add_option("--mean-of", o->mean_of, "mean backend: CSV whose curve points p<k>_x/y/z are averaged");
+  app.add_option("--mean-range", o->mean_range_text,
+                 "mean backend: only rows of --mean-of with index in FIRST:LAST (several: A:B,C:D)");
   app.add_option("--calibration", o->calibration, "calibration file (ftwire calibrate); default none");
   app.add_option("--wire", o->wire_preset, "wire model preset (c, L), e.g. nitinol-2mm-820");
   app.add_option("--c", o->c_text, "wire stiffness c1,c2,c3 (N·m²)");

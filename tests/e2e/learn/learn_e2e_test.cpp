@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -73,6 +74,26 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
   EXPECT_LT(s["median_mm"].get<double>(), 30.0);
   EXPECT_NE(e.err.find("learned-fcnn"), std::string::npos) << e.err;
 
+  // The null model on the same samples, the mean of the training curves (0–299): the learned
+  // model is well below it. With one sample as its own mean, the error is that sample's curve-fit
+  // residual, a few mm: the mean is of the rows asked for.
+  const CliRun m = run_cli(with({"estimate", "--from", kData, "--backend", "mean", "--mean-of", kData,
+                                 "--mean-range", "0:299", "--range", "0:254"},
+                                kWire));
+  ASSERT_EQ(m.rc, 0) << m.err;
+  const double mean_mm = last_json(m.out)["median_mm"].get<double>();
+  EXPECT_NE(m.err.find("model mean"), std::string::npos) << m.err;
+  EXPECT_LT(s["median_mm"].get<double>(), 0.5 * mean_mm) << "not well below the mean shape";
+  const CliRun own = run_cli(with({"estimate", "--from", kData, "--backend", "mean", "--mean-of", kData,
+                                   "--mean-range", "40:40", "--range", "40:40"},
+                                  kWire));
+  ASSERT_EQ(own.rc, 0) << own.err;
+  const double own_mm = last_json(own.out)["median_mm"].get<double>();
+  EXPECT_LT(own_mm, 5.0);
+  EXPECT_LT(own_mm, 0.2 * mean_mm);
+  std::printf("in sample: fcnn %.1f mm, mean shape %.1f mm; sample 40 against its own curve %.2f mm\n",
+              s["median_mm"].get<double>(), mean_mm, own_mm);
+
   // The same seed gives the same model (one thread): the same estimate.
   const std::string again = dir_ + "/again.pt";
   ASSERT_EQ(run_cli(with({"learn", "train", "--model", "fcnn", "--from", kData, "--range", "0:299",
@@ -108,6 +129,15 @@ TEST_F(LearnE2e, TrainEstimateAndRefusals) {
   refused(run_cli({"estimate", "--from", kData, "--backend", "learned", "--model", bad}),
           "not a LibTorch archive");
   refused(run_cli({"estimate", "--from", kData, "--backend", "learned"}), "--model FILE");
+  refused(run_cli(with({"estimate", "--from", kData, "--backend", "mean"}, kWire)), "--mean-of CSV");
+  refused(run_cli(with({"estimate", "--from", kData, "--backend", "analytic", "--mean-of", kData}, kWire)),
+          "are for --backend mean");
+  refused(run_cli(with({"estimate", "--from", kData, "--backend", "mean", "--mean-of", kData, "--mean-range",
+                        "5000:6000"},
+                       kWire)),
+          "no sample with finite curve points");
+  refused(run_cli(with({"estimate", "--from", kData, "--backend", "mean", "--mean-of", bad}, kWire)),
+          "--mean-of");
   refused(run_cli(with({"learn", "train", "--model", "lambda", "--from", kData, "--out", bad}, kWire)),
           "lambda");
   refused(run_cli(with({"learn", "train", "--model", "resnet", "--from", kData, "--out", bad}, kWire)),

@@ -6,6 +6,9 @@
 /// the normalised metric, and its shape within the encoder's own shape error of the goal shape.
 /// A goal whose decoded shape hits an obstacle is refused before planning; a missing file, a
 /// model of another kind and (without LibTorch) the key at all exit 2 with one line.
+/// `pose_model:` (a Λ trained here on the analytic tip poses): every planned waypoint's b is this
+/// process's Λ of its a, not the model's Γ(a); a Λ whose poses lie outside `workspace_radius`
+/// makes the start invalid while the same configuration with the unbiased Λ plans.
 #include <gtest/gtest.h>
 #include <wire_msgs/msg/PlanRequestPubSubTypes.h>
 #include <wire_msgs/msg/PlanResultPubSubTypes.h>
@@ -33,6 +36,7 @@
 
 #include "ftwire/learning/goal_encoder.hpp"
 #include "ftwire/learning/model.hpp"
+#include "ftwire/learning/pose_model.hpp"
 #endif
 
 namespace ftwire::test {
@@ -295,6 +299,123 @@ TEST(PlanGoalEncoder, ShapeGoalIsPlannedToTheEncodersWrench) {
   }
 }
 
+/// `n` wrenches a_hat = start_hat + u·(goal_hat − start_hat) + σ·N(0, 1), u uniform in [0, 1],
+/// with the analytic tip pose Γ(a) translated by `shift` (m, base wire frame): a Λ's data.
+learning::TrainingSet sample_poses(const rod::WireParams& w, const Vec6& start, const Vec6& goal, int n,
+                                   unsigned seed, const Vec3& shift) {
+  learning::TrainingSet data;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const Vec6 s_hat = rod::normalise(w, start);
+  const Vec6 g_hat = rod::normalise(w, goal);
+  rod::ForwardOptions fo;
+  fo.points = 2;
+  fo.jacobian = false;
+  fo.stability = false;
+  fo.self_intersection = false;
+  while (static_cast<int>(data.a.size()) < n) {
+    Vec6 a_hat = s_hat + u01(rng) * (g_hat - s_hat);
+    for (int i = 0; i < 6; ++i) a_hat(i) += kSigma * n01(rng);
+    const Vec6 a = rod::denormalise(w, a_hat);
+    const rod::ForwardResult r = rod::forward(w, a, fo);
+    if (!r.ok) continue;
+    geometry::Pose b = r.tip;
+    b.translation() += shift;
+    data.a.push_back(a);
+    data.poses.push_back(b);
+  }
+  return data;
+}
+
+PlanRequest wrench_request(std::uint64_t id, const planning::Problem& p) {
+  PlanRequest q;
+  q.request_id(id);
+  q.client("plan-encoder-test");
+  q.start(dds::to_array(p.start));
+  q.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH);
+  q.goal_wrench(dds::to_array(p.goal));
+  q.use_latched_scene(false);
+  q.scene(planning_service::to_msg(p.scene));
+  q.planner("RRTConnect");
+  q.time_limit(10.0);
+  q.waypoints(10);
+  return q;
+}
+
+TEST(PlanGoalEncoder, PoseModelGivesTheWaypointsPosesAndTheWorkspaceTest) {
+  const planning::Problem open =
+      planning::load_problem(std::string(FTWIRE_SOURCE_DIR) + "/deploy/scenes/open.yaml");
+  const rod::WireParams& w = open.wire;
+  learning::TrainOptions o;
+  o.kind = learning::ModelKind::kLambda;
+  o.seed = 3;
+  o.epochs = 150;
+  o.patience = 40;
+  o.hidden = 64;
+  o.batch = 16;
+  o.learning_rate = 3e-3;
+  // The workspace sphere holds every pose of the inextensible wire (|b| ≤ L < 1.5 L); the biased
+  // Λ's poses, 3 L off along x, lie outside it whatever a is (|b + d| ≥ 3 L − L).
+  const double radius = 1.5 * w.L;
+  const std::string dir = temp_dir("plan-pose-model");
+  std::string error;
+  for (const bool biased : {false, true}) {
+    const Vec3 shift = biased ? Vec3(3.0 * w.L, 0.0, 0.0) : Vec3::Zero();
+    learning::TrainReport report;
+    const auto lambda = learning::Model::train(sample_poses(w, open.start, open.goal, 400, 5, shift), o,
+                                               wire_meta(w), report, error);
+    ASSERT_TRUE(lambda) << error;
+    const std::string path = dir + (biased ? "/lambda_biased.pt" : "/lambda.pt");
+    ASSERT_FALSE(lambda->save(path).has_value());
+    auto here = learning::PoseModel::load(path, error);
+    ASSERT_TRUE(here) << error;
+
+    ChildProcess service({binary("ftwire-plan"), "--config",
+                          write_config("plan-pose-model",
+                                       "ftwire-plan:\n  wire_c: [0.042, 0.055, 0.055]\n"
+                                       "  wire_length: 0.82\n  margin: 0.005\n  workspace_radius: " +
+                                           std::to_string(radius) + "\n  pose_model: " + path + "\n")});
+    Client client;
+    ASSERT_TRUE(client.requests->wait_for_readers(1, 20s)) << service.stderr_text();
+    ASSERT_TRUE(client.results->wait_for_writers(1, 20s)) << service.stderr_text();
+    const std::uint64_t id = biased ? 11 : 10;
+    client.requests->publish(wrench_request(id, open));
+    const auto r = client.wait(id, 30s);
+    ASSERT_TRUE(r.has_value()) << service.stderr_text();
+    if (biased) {
+      EXPECT_FALSE(r->success());
+      EXPECT_EQ(r->reason().rfind("invalid start", 0), 0u) << r->reason();
+      EXPECT_NE(r->reason().find("outside the workspace"), std::string::npos) << r->reason();
+      std::printf("biased lambda (poses %.2f m off): %s\n", shift.norm(), r->reason().c_str());
+      continue;
+    }
+    ASSERT_TRUE(r->success()) << r->reason();
+    ASSERT_GE(r->waypoints().size(), 2u);
+    double worst_here = 0.0;
+    std::vector<double> off_gamma;
+    for (const auto& wp : r->waypoints()) {
+      const Vec6 a = dds::from_array(wp.a());
+      const geometry::Pose b = dds::from_msg(wp.b());
+      geometry::Pose lam;
+      ASSERT_TRUE(here->pose(a, lam, error)) << error;
+      worst_here = std::max(
+          worst_here, (b.translation() - lam.translation()).norm() + (b.linear() - lam.linear()).norm());
+      const auto g = rod::forward(w, a, rod::ForwardOptions{});
+      ASSERT_TRUE(g.ok) << g.error;
+      off_gamma.push_back((b.translation() - g.tip.translation()).norm());
+    }
+    std::sort(off_gamma.begin(), off_gamma.end());
+    const double median_gamma = off_gamma[off_gamma.size() / 2];
+    // b travels as a position and a quaternion (doubles): Λ's own answer up to rounding.
+    EXPECT_LT(worst_here, 1e-9) << "the waypoints' b are not the pose model's";
+    EXPECT_GT(off_gamma.front(), 1e-7) << "the waypoints' b are the wire model's Γ(a)";
+    std::printf(
+        "lambda (val %.1f mm): %zu waypoints, b = Λ(a) to %.1e; |Λ − Γ| median %.1f mm over the path\n",
+        report.val_median_mm, r->waypoints().size(), worst_here, 1e3 * median_gamma);
+  }
+}
+
 TEST(PlanGoalEncoder, BadEncoderFileExits2WithOneLine) {
   // A model of another kind: a tiny FC-NN.
   const planning::Problem open =
@@ -311,30 +432,34 @@ TEST(PlanGoalEncoder, BadEncoderFileExits2WithOneLine) {
   const std::string dir = temp_dir("plan-encoder-bad");
   ASSERT_FALSE(fcnn->save(dir + "/fcnn.pt").has_value());
   std::ofstream(dir + "/text.pt") << "not a model\n";
-  for (const auto& [file, word] :
-       std::vector<std::pair<std::string, std::string>>{{"/nonexistent.pt", "nonexistent.pt"},
-                                                        {dir + "/fcnn.pt", "fcnn"},
-                                                        {dir + "/text.pt", "text.pt"}}) {
-    ChildProcess p({binary("ftwire-plan"), "--config",
-                    write_config("plan-encoder-bad", "ftwire-plan:\n  goal_encoder: " + file + "\n")});
-    const auto rc = p.wait(20s);
-    ASSERT_TRUE(rc.has_value());
-    EXPECT_EQ(*rc, 2) << file << p.stderr_text();
-    EXPECT_EQ(count_lines(p.stderr_text()), 1) << p.stderr_text();
-    EXPECT_NE(p.stderr_text().find("ftwire-plan.goal_encoder"), std::string::npos) << p.stderr_text();
-    EXPECT_NE(p.stderr_text().find(word), std::string::npos) << p.stderr_text();
+  for (const std::string key : {"goal_encoder", "pose_model"}) {
+    for (const auto& [file, word] :
+         std::vector<std::pair<std::string, std::string>>{{"/nonexistent.pt", "nonexistent.pt"},
+                                                          {dir + "/fcnn.pt", "fcnn"},
+                                                          {dir + "/text.pt", "text.pt"}}) {
+      ChildProcess p({binary("ftwire-plan"), "--config",
+                      write_config("plan-encoder-bad", "ftwire-plan:\n  " + key + ": " + file + "\n")});
+      const auto rc = p.wait(20s);
+      ASSERT_TRUE(rc.has_value());
+      EXPECT_EQ(*rc, 2) << key << " " << file << p.stderr_text();
+      EXPECT_EQ(count_lines(p.stderr_text()), 1) << p.stderr_text();
+      EXPECT_NE(p.stderr_text().find("ftwire-plan." + key), std::string::npos) << p.stderr_text();
+      EXPECT_NE(p.stderr_text().find(word), std::string::npos) << p.stderr_text();
+    }
   }
 }
 #else
 TEST(PlanGoalEncoder, KeyRefusedWithoutLibTorch) {
-  ChildProcess p({binary("ftwire-plan"), "--config",
-                  write_config("plan-encoder-bad", "ftwire-plan:\n  goal_encoder: /any.pt\n")});
-  const auto rc = p.wait(20s);
-  ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 2) << p.stderr_text();
-  EXPECT_EQ(count_lines(p.stderr_text()), 1) << p.stderr_text();
-  EXPECT_NE(p.stderr_text().find("ftwire-plan.goal_encoder"), std::string::npos) << p.stderr_text();
-  EXPECT_NE(p.stderr_text().find("LibTorch"), std::string::npos) << p.stderr_text();
+  for (const std::string key : {"goal_encoder", "pose_model"}) {
+    ChildProcess p({binary("ftwire-plan"), "--config",
+                    write_config("plan-encoder-bad", "ftwire-plan:\n  " + key + ": /any.pt\n")});
+    const auto rc = p.wait(20s);
+    ASSERT_TRUE(rc.has_value());
+    EXPECT_EQ(*rc, 2) << p.stderr_text();
+    EXPECT_EQ(count_lines(p.stderr_text()), 1) << p.stderr_text();
+    EXPECT_NE(p.stderr_text().find("ftwire-plan." + key), std::string::npos) << p.stderr_text();
+    EXPECT_NE(p.stderr_text().find("LibTorch"), std::string::npos) << p.stderr_text();
+  }
 }
 #endif
 

@@ -151,7 +151,8 @@ for phase in $PHASES; do
     done; done; done; done ;;
   null)    # null model: the mean training shape (of the 1000-row subset), no wrench at all
     for p in $PRESETS; do
-      [[ -s logs/$p-meanshape.json ]] || $CPU python3 "$HERE/meanshape.py" data/$p-sub1000/samples.csv data/$p-test/samples.csv > logs/$p-meanshape.json
+      [[ -s logs/$p-meanshape.json ]] || { waitbin; $CPU "$BIN" estimate --backend mean --mean-of data/$p-sub1000/samples.csv \
+          --from data/$p-test/samples.csv --wire $p 2> logs/$p-meanshape.err | tail -n 1 > logs/$p-meanshape.json; }
       cat logs/$p-meanshape.json
     done ;;
   big)     # 10000 samples (the whole pool), seed 0

@@ -452,16 +452,13 @@ TEST(TaskController, ReachShortensTheStepThatWouldPullTheWireTautAndStopsThere) 
   TaskSpec task;
   task.goal = pick->goal;
   double farthest = 0.0;
-  int shortened = 0;
   const auto out = run_task(ctl, plant, task, [&](const Decision& d) {
     if (d.action != Action::kMove) return;
     farthest = std::max(farthest, d.target.translation().norm());
-    if (d.target.translation().norm() > reach_m - 1e-6) ++shortened;
   });
   EXPECT_FALSE(out.succeeded());
   EXPECT_LE(farthest, reach_m + 1e-12) << "a command past the reach went out";
   EXPECT_GT(farthest, reach_m - 1e-6) << "the steps were refused, not shortened to the reach";
-  EXPECT_GE(shortened, 1);
   EXPECT_TRUE(out.reason == StopReason::kWorkspace || out.reason == StopReason::kBudget) << out.detail;
   if (out.reason == StopReason::kWorkspace) {
     EXPECT_NE(out.detail.find("beyond reach"), std::string::npos) << out.detail;

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "ftwire/estimation/error_summary.hpp"
+#include "ftwire/estimation/fixed_shape_backend.hpp"
 #include "ftwire/estimation/polyline_distance.hpp"
 #include "ftwire/estimation/sample_ranges.hpp"
 #include "ftwire/rod/forward.hpp"
@@ -26,6 +27,31 @@ using geometry::Vec3;
 using geometry::Vec6;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+// The null model returns its shape for every finite a, and the metric of `ftwire estimate` on it
+// is the closed form: markers 3 mm and 4 mm beside a straight shape → RMS √((9 + 16)/2) mm.
+TEST(FixedShapeBackend, SameShapeForEveryWrenchAndTheMetricsClosedForm) {
+  const std::vector<Vec3> line{Vec3(0, 0, 0), Vec3(0.4, 0, 0), Vec3(0.8, 0, 0)};
+  FixedShapeBackend b(line, rod::WireParams{});
+  EXPECT_EQ(b.model(), "mean");
+  for (const Vec6& a : {Vec6::Zero().eval(), Vec6::Constant(3.0).eval(), (-Vec6::Ones()).eval()}) {
+    const ShapeEstimate e = b.estimate(a);
+    ASSERT_TRUE(e.ok) << e.error;
+    EXPECT_EQ(e.points, line);
+    EXPECT_EQ(e.tip.translation(), line.back());
+    EXPECT_FALSE(e.stable);
+  }
+  const std::vector<Vec3> markers{Vec3(0.2, 0.003, 0), Vec3(0.6, 0, -0.004), Vec3(kNan, kNan, kNan)};
+  const MarkerError me = marker_error(b.estimate(Vec6::Zero()).points, markers);
+  ASSERT_TRUE(me.ok) << me.error;
+  EXPECT_NEAR(me.rms_m, std::sqrt((9e-6 + 16e-6) / 2.0), 1e-15);
+  EXPECT_FALSE(b.estimate(Vec6::Constant(kNan)).ok);
+  EXPECT_THROW(FixedShapeBackend({Vec3::Zero()}, rod::WireParams{}), std::invalid_argument);
+  EXPECT_THROW(FixedShapeBackend({Vec3::Zero(), Vec3(kNan, 0, 0)}, rod::WireParams{}), std::invalid_argument);
+  rod::WireParams bad;
+  bad.L = -1.0;
+  EXPECT_THROW(FixedShapeBackend(line, bad), std::invalid_argument);
+}
 
 TEST(PolylineDistance, StraightSegmentsAndEnds) {
   const std::vector<Vec3> line{Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(1, 0, 0)};
