@@ -9,12 +9,8 @@ namespace ftwire::learning {
 
 std::unique_ptr<GoalEncoder> GoalEncoder::load(const std::string& path, std::string& error) {
   std::unique_ptr<GoalEncoder> e(new GoalEncoder());
-  e->model_ = Model::load(path, error, ModelKind::kSncae);
+  e->model_ = load_with_wire(path, ModelKind::kSncae, e->wire_, error);
   if (!e->model_) return nullptr;
-  if (auto w = wire_from_metadata(e->model_->metadata(), e->wire_)) {
-    error = path + ": " + *w;
-    return nullptr;
-  }
   e->path_ = path;
   return e;
 }

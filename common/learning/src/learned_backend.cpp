@@ -51,6 +51,17 @@ std::unique_ptr<estimation::ShapeBackend> physics_from_metadata(const nlohmann::
   return estimation::make_backend(name, wire, so, error);
 }
 
+std::unique_ptr<Model> load_with_wire(const std::string& path, std::optional<ModelKind> expected,
+                                      rod::WireParams& wire, std::string& error) {
+  auto model = Model::load(path, error, expected);
+  if (!model) return nullptr;
+  if (auto e = wire_from_metadata(model->metadata(), wire)) {
+    error = "model '" + path + "': " + *e;
+    return nullptr;
+  }
+  return model;
+}
+
 std::unique_ptr<LearnedBackend> LearnedBackend::load(const std::string& path,
                                                      const estimation::ShapeOptions& options,
                                                      std::string& error) {
@@ -62,7 +73,7 @@ std::unique_ptr<LearnedBackend> LearnedBackend::load(const std::string& path,
   b->options_ = options;
   b->model_ = Model::load(path, error);
   if (!b->model_) return nullptr;
-  if (b->model_->kind() == ModelKind::kLambda) {
+  if (b->model_->kind() == ModelKind::kLambda) {  // said before a missing wire: the kind is the mistake
     error = "model '" + path + "': is a lambda model (a -> gripper pose), not a shape model";
     return nullptr;
   }

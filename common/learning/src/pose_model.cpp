@@ -6,12 +6,8 @@ namespace ftwire::learning {
 
 std::unique_ptr<PoseModel> PoseModel::load(const std::string& path, std::string& error) {
   std::unique_ptr<PoseModel> m(new PoseModel());
-  m->model_ = Model::load(path, error, ModelKind::kLambda);
+  m->model_ = load_with_wire(path, ModelKind::kLambda, m->wire_, error);
   if (!m->model_) return nullptr;
-  if (auto w = wire_from_metadata(m->model_->metadata(), m->wire_)) {
-    error = path + ": " + *w;
-    return nullptr;
-  }
   m->path_ = path;
   return m;
 }

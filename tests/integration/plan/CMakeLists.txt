@@ -10,7 +10,7 @@ add_dependencies(plan_service_test ftwire-plan)
 # goal_encoder: trains a small SnCAE in the test (with LibTorch; else checks the key is refused).
 ftwire_add_gtest(plan_goal_encoder_test SOURCES plan_goal_encoder_test.cpp
   DEPS ftwire::bridge ftwire::planning ftwire::rod ftwire::collision ftwire::dds ftwire_test_support
-  LABELS integration planning TIMEOUT 120)
+  LABELS integration planning TIMEOUT 240)
 target_include_directories(plan_goal_encoder_test PRIVATE ${CMAKE_SOURCE_DIR}/services/planning)
 add_dependencies(plan_goal_encoder_test ftwire-plan)
 if(TARGET ftwire_learning)

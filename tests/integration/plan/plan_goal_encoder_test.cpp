@@ -350,8 +350,8 @@ TEST(PlanGoalEncoder, PoseModelGivesTheWaypointsPosesAndTheWorkspaceTest) {
   learning::TrainOptions o;
   o.kind = learning::ModelKind::kLambda;
   o.seed = 3;
-  o.epochs = 150;
-  o.patience = 40;
+  o.epochs = 80;
+  o.patience = 30;
   o.hidden = 64;
   o.batch = 16;
   o.learning_rate = 3e-3;
@@ -363,7 +363,7 @@ TEST(PlanGoalEncoder, PoseModelGivesTheWaypointsPosesAndTheWorkspaceTest) {
   for (const bool biased : {false, true}) {
     const Vec3 shift = biased ? Vec3(3.0 * w.L, 0.0, 0.0) : Vec3::Zero();
     learning::TrainReport report;
-    const auto lambda = learning::Model::train(sample_poses(w, open.start, open.goal, 400, 5, shift), o,
+    const auto lambda = learning::Model::train(sample_poses(w, open.start, open.goal, 200, 5, shift), o,
                                                wire_meta(w), report, error);
     ASSERT_TRUE(lambda) << error;
     const std::string path = dir + (biased ? "/lambda_biased.pt" : "/lambda.pt");

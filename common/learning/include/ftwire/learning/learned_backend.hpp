@@ -44,6 +44,12 @@ class LearnedBackend final : public estimation::ShapeBackend {
 /// Wire parameters from a model's metadata ("wire": {"c": [c1, c2, c3], "L": L, "radius": r}).
 std::optional<std::string> wire_from_metadata(const nlohmann::json& meta, rod::WireParams& out);
 
+/// Model::load(path, error, expected) and the wire it was trained on (wire_from_metadata, into
+/// `wire`): what every user of a model file needs first. nullptr and a one-line `error` naming the
+/// file for a bad file, a model of another kind than `expected`, or metadata without a valid wire.
+std::unique_ptr<Model> load_with_wire(const std::string& path, std::optional<ModelKind> expected,
+                                      rod::WireParams& wire, std::string& error);
+
 /// The physics backend recorded in a model's metadata ("physics": {"backend": "analytic" |
 /// "loaded", "rho_a": kg/m, "gravity_base": [gx, gy, gz] m/s²}) for `points` output points.
 std::unique_ptr<estimation::ShapeBackend> physics_from_metadata(const nlohmann::json& meta,
