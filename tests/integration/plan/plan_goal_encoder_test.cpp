@@ -178,19 +178,26 @@ struct Client {
   }
 };
 
-PlanRequest shape_request(std::uint64_t id, const planning::Problem& p, const collision::Scene& scene,
-                          const std::vector<Vec3>& goal_shape) {
+/// A request of this test's client from p.start in `scene` (RRTConnect, 10 s, 10 waypoints); the
+/// goal is the caller's.
+PlanRequest request_from_start(std::uint64_t id, const planning::Problem& p, const collision::Scene& scene) {
   PlanRequest q;
   q.request_id(id);
   q.client("plan-encoder-test");
   q.start(dds::to_array(p.start));
-  q.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_SHAPE);
-  for (const auto& x : goal_shape) q.goal_shape().push_back(dds::to_point(x));
   q.use_latched_scene(false);
   q.scene(planning_service::to_msg(scene));
   q.planner("RRTConnect");
   q.time_limit(10.0);
   q.waypoints(10);
+  return q;
+}
+
+PlanRequest shape_request(std::uint64_t id, const planning::Problem& p, const collision::Scene& scene,
+                          const std::vector<Vec3>& goal_shape) {
+  PlanRequest q = request_from_start(id, p, scene);
+  q.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_SHAPE);
+  for (const auto& x : goal_shape) q.goal_shape().push_back(dds::to_point(x));
   return q;
 }
 
@@ -329,17 +336,9 @@ learning::TrainingSet sample_poses(const rod::WireParams& w, const Vec6& start, 
 }
 
 PlanRequest wrench_request(std::uint64_t id, const planning::Problem& p) {
-  PlanRequest q;
-  q.request_id(id);
-  q.client("plan-encoder-test");
-  q.start(dds::to_array(p.start));
+  PlanRequest q = request_from_start(id, p, p.scene);
   q.goal_kind(wire_msgs::msg::PlanRequest_Constants::GOAL_WRENCH);
   q.goal_wrench(dds::to_array(p.goal));
-  q.use_latched_scene(false);
-  q.scene(planning_service::to_msg(p.scene));
-  q.planner("RRTConnect");
-  q.time_limit(10.0);
-  q.waypoints(10);
   return q;
 }
 
