@@ -10,7 +10,7 @@
 #           (what docker/Dockerfile's build stage installs; also fast-discovery-server; openssl
 #           for deploy/security/make-pki.sh)
 #   torch   LibTorch (FTWIRE_WITH_TORCH=ON: common/learning, the learned models and backend)
-#   lint    clang-format, clang-tidy
+#   lint    clang-format, clang-tidy, clang (clang++ -E keys the clang-tidy cache)
 #   test    GoogleTest, Google Benchmark; Node.js and npm (the build fetches the live view's three.js
 #           and the view tests' Foxglove client from the npm registry; an npm that came with another
 #           nodejs package counts as installed); Cyclone DDS and its idlc (the second DDS vendor of
@@ -29,7 +29,7 @@ declare -A GROUPS_PKGS=(
            libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libzstd-dev
            openssl"
   [torch]="libtorch-dev"
-  [lint]="clang-format clang-tidy"
+  [lint]="clang-format clang-tidy clang"
   [test]="libgtest-dev libgmock-dev libbenchmark-dev nodejs npm cyclonedds-dev cyclonedds-tools
           clang libclang-rt-14-dev"
   [e2e]="iproute2 procps docker.io docker-compose debootstrap chromium"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Lint gate for project code (never generated code): clang-format, clang-tidy, or the layering rule.
-# Usage: check.sh format|tidy|layering <source_dir> <build_dir>
+# Usage: check.sh format|tidy|tidy-update|layering <source_dir> <build_dir>
 set -euo pipefail
 mode=$1; src=$2; build=$3
 cd "$src"
@@ -11,18 +11,18 @@ case "$mode" in
     clang-format --dry-run -Werror "${files[@]}"
     echo "clang-format: ${#files[@]} files clean"
     ;;
-  tidy)
+  tidy | tidy-update)
     # Scope: the process and middleware glue (services, DDS, config, service base, process
-    # supervision, bridges), where bugprone/performance findings matter most, keeps this test
-    # within the CI budget on 2 cores (clang-tidy parses Eigen/OMPL-heavy numerics at ~12 s per
-    # file). FTWIRE_TIDY_ALL=1 checks every project translation unit.
+    # supervision, bridges), where bugprone/performance findings matter most. FTWIRE_TIDY_ALL=1
+    # checks every project translation unit. clang-tidy takes 10-170 s per unit here, so a unit
+    # whose preprocessed input is unchanged since a clean run (tests/lint/tidy-clean.txt) is not
+    # checked again; FTWIRE_TIDY_FULL=1 checks all. tidy-update records the clean ones (tidy.py).
     scope='^(services/|common/(dds|config|service|process|bridge)/)'
     [ "${FTWIRE_TIDY_ALL:-0}" = 1 ] && scope='.'
-    # Only translation units that are part of this build (compile_commands.json).
-    mapfile -t tus < <(printf '%s\n' "${files[@]}" | grep -E '\.cpp$' | grep -E "$scope" | while read -r f; do
-                         grep -q "\"file\": \"$src/$f\"" "$build/compile_commands.json" && echo "$f"; done)
-    printf '%s\n' "${tus[@]}" | xargs -P 2 -n 4 clang-tidy -p "$build" --quiet 2> >(grep -v -E '^[0-9]+ warnings? generated|^Suppressed|^Use -header-filter' >&2)
-    echo "clang-tidy: ${#tus[@]} translation units clean"
+    args=(--scope "$scope")
+    [ "${FTWIRE_TIDY_FULL:-0}" = 1 ] && args+=(--full)
+    [ "$mode" = tidy-update ] && args+=(--update)
+    exec python3 "$src/tests/lint/tidy.py" "$src" "$build" "${args[@]}"
     ;;
   layering)
     # Code that runs on the robot never depends on the simulator (DESIGN.md §2): no library in
@@ -39,5 +39,5 @@ case "$mode" in
     fi
     echo "layering: no robot-side library or service depends on common/sim"
     ;;
-  *) echo "usage: check.sh format|tidy|layering <src> <build>" >&2; exit 2 ;;
+  *) echo "usage: check.sh format|tidy|tidy-update|layering <src> <build>" >&2; exit 2 ;;
 esac

@@ -1,6 +1,7 @@
 /// `ftwire dataset`: a simulated dataset in the recording layout (issue #14, item 4).
 ///
 ///   ftwire dataset --sim PRESET --samples N --seed S --out DIR [--stride K] [--drift]
+///                  [--filter none|first_order|butterworth2 --cutoff-hz F]
 ///
 /// The simulator runs in-process in lockstep (sim::World of PRESET with world seed S: wire with
 /// its weight, the F/T sensor with noise, bias, cross-talk, quadratic term and spikes, mocap with
@@ -10,7 +11,10 @@
 /// (dataset/row_layout.hpp: wrench of the robot-side sensing pipeline without calibration, base
 /// wire frame; raw sensor sample; ordered markers; marker polynomial; arm state) plus the truth
 /// true_tau_x … true_f_z, true_b_*, true_stable; DIR/meta.json says what they are. The bias
-/// drift is off unless --drift (a tare's job; a static calibration cannot learn it).
+/// drift is off unless --drift (a tare's job; a static calibration cannot learn it). --filter
+/// puts the sensing pipeline's low-pass filter (sensing/low_pass_filter.hpp, at the sensor's
+/// rate) before the rows, as a deployed ftwire-sensing with that `filter:` would: less noise in
+/// the row's wrench for a lag behind the moving arm (none by default: one raw sample per row).
 ///
 /// A progress bar on stderr when it is a terminal. Last stdout line:
 ///   {"rows":n,"seconds":x,"samples_per_s":x,"simulated_s":x,"snaps":n,"solver_failures":n,
@@ -29,6 +33,8 @@
 #include "commands/wire_options.hpp"
 #include "ftwire/dataset/csv_writer.hpp"
 #include "ftwire/dataset/meta.hpp"
+#include "ftwire/sensing/low_pass_filter.hpp"
+#include "ftwire/sensing/pipeline.hpp"
 #include "ftwire/sim/dataset_walk.hpp"
 #include "ftwire/sim/presets.hpp"
 #include "ftwire/sim/world.hpp"
@@ -47,6 +53,8 @@ struct Options {
   std::string stride_text = "1";
   std::string out;
   bool drift = false;
+  std::string filter = "none";
+  std::string cutoff_text;
 };
 
 ordered_json vec_json(const Eigen::VectorXd& v) {
@@ -71,6 +79,18 @@ int run(const Options& o) {
   }
   wc.seed = static_cast<std::uint64_t>(seed);
   if (!o.drift) wc.sensor.drift_std.setZero();
+  sensing::PipelineConfig pc = sim::pipeline_config_for(wc.sensor, wc.gravity);
+  const auto filter_type = sensing::filter_type_from_string(o.filter);
+  if (!filter_type)
+    throw BadInput("--filter must be none, first_order or butterworth2 (got '" + o.filter + "')");
+  pc.filter.type = *filter_type;
+  if (*filter_type == sensing::FilterType::kNone) {
+    if (!o.cutoff_text.empty()) throw BadInput("--cutoff-hz needs --filter first_order or butterworth2");
+  } else {
+    if (o.cutoff_text.empty()) throw BadInput("--filter " + o.filter + " needs --cutoff-hz F");
+    pc.filter.cutoff_hz = wire_options::parse_number(o.cutoff_text, "--cutoff-hz");
+    if (auto e = pc.filter.validate()) throw BadInput("--cutoff-hz: " + *e);
+  }
   if (auto e = dataset::prepare_output_dir(o.out)) throw BadInput(*e);
   std::unique_ptr<sim::World> world;
   try {
@@ -78,7 +98,7 @@ int run(const Options& o) {
   } catch (const std::invalid_argument& e) {
     throw BadInput(std::string("simulator: ") + e.what());
   }
-  sensing::Pipeline pipeline(sim::pipeline_config_for(wc.sensor, wc.gravity));
+  sensing::Pipeline pipeline(pc);
   dataset::Layout layout;
   layout.markers = wc.mocap.markers;
   layout.shape_points = 0;  // no shape estimator in the loop
@@ -104,13 +124,22 @@ int run(const Options& o) {
       {"rho_a_kg_m", wc.wire.rho_a}, {"u_rest_1_m", vec_json(wc.wire.u_rest)}, {"radius_m", wc.wire.radius}};
   fields["gravity_world_m_s2"] = vec_json(wc.gravity);
   fields["gravity_base_m_s2"] = vec_json(g_base);
-  fields["sensor"] = {{"rate_hz", wc.sensor.rate_hz},
-                      {"noise_std", vec_json(wc.sensor.noise_std)},
-                      {"bias", vec_json(wc.sensor.bias)},
-                      {"quadratic", vec_json(wc.sensor.quadratic)},
-                      {"drift_std", vec_json(wc.sensor.drift_std)},
-                      {"spike_probability", wc.sensor.spike_probability},
-                      {"pipeline", "frame, gripper weight and tare bias removed; no filter, no calibration"}};
+  fields["sensor"] = {
+      {"rate_hz", wc.sensor.rate_hz},
+      {"noise_std", vec_json(wc.sensor.noise_std)},
+      {"bias", vec_json(wc.sensor.bias)},
+      {"quadratic", vec_json(wc.sensor.quadratic)},
+      {"drift_std", vec_json(wc.sensor.drift_std)},
+      {"spike_probability", wc.sensor.spike_probability},
+      {"pipeline", std::string("frame, gripper weight and tare bias removed; ") +
+                       (pc.filter.type == sensing::FilterType::kNone
+                            ? "no filter"
+                            : o.filter + " low-pass at " + o.cutoff_text + " Hz") +
+                       ", no calibration"},
+      {"filter",
+       {{"type", o.filter},
+        {"cutoff_hz", pc.filter.type == sensing::FilterType::kNone ? ordered_json(nullptr)
+                                                                   : ordered_json(pc.filter.cutoff_hz)}}}};
   fields["mocap"] = {{"markers", wc.mocap.markers},
                      {"noise_std_m", wc.mocap.noise_std},
                      {"occlusion_probability", wc.mocap.occlusion_probability},
@@ -178,6 +207,10 @@ std::function<int()> setup_dataset(CLI::App& app) {
   app.add_option("--stride", o->stride_text,
                  "one row every K mocap frames (default 1: 100 rows per simulated s)");
   app.add_flag("--drift", o->drift, "keep the sensor's bias drift (off by default)");
+  app.add_option("--filter", o->filter,
+                 "sensing low-pass before the rows: none (default), first_order or butterworth2");
+  app.add_option("--cutoff-hz", o->cutoff_text,
+                 "the filter's -3 dB frequency, Hz (0 < F < 0.49 x sensor rate)");
   return [o]() -> int {
     try {
       return run(*o);

@@ -5,7 +5,8 @@
 #   tests/studies/learning_curve/run.sh [BIN]   BIN defaults to build/release/bin/ftwire of this checkout
 #   OUT=DIR ...                 where everything is written (default ./learning-curve)
 #   CPU="taskset -c 1" ...      prefix of every heavy command (default none)
-#   PHASES="data base small mid diag prefix null big diag2" ...   (default: all, in this order)
+#   PHASES="data base small mid diag prefix null big diag2 filter" ...   (default: all, in this order)
+#   FILTER_HZ=1 ...             cutoff of the `filter` phase's sensing low-pass (butterworth2), Hz
 # About 3 h on one core. Results of the run behind the README table: README, "Simulated datasets".
 #
 # Idempotent: a dataset / model / evaluation whose output already exists is skipped, so the
@@ -17,6 +18,8 @@
 #   models/<preset>-<model>-n<N>-s<seed>.pt, logs/*.train.json (last line of learn train),
 #   logs/*.eval.json (last line of ftwire estimate), logs/failures.txt
 #   logs/prefix/, models/prefix/  the first variant: N = the first N rows of the pool (contiguous)
+#   data/cable-3mm-500-f<Hz>-*/   the `filter` phase: the same test set and pool (same seeds and walk)
+#                                 through the sensing low-pass a deployment would run
 # Summarise with tests/studies/learning_curve/summarise.py OUT/logs (or OUT/logs/prefix)
 set -euo pipefail
 # a rebuild may relink the binary while this runs (rc 126 "Permission denied" for a few seconds):
@@ -25,7 +28,8 @@ waitbin() { local i; for i in $(seq 60); do [[ -x $BIN ]] && "$BIN" --help >/dev
 HERE=$(cd "$(dirname "$0")" && pwd)
 BIN=$(realpath "${1:-$HERE/../../../build/release/bin/ftwire}")
 CPU=${CPU:-}
-PHASES=${PHASES:-"data base small mid diag prefix null big diag2"}
+PHASES=${PHASES:-"data base small mid diag prefix null big diag2 filter"}
+FILTER_HZ=${FILTER_HZ:-1}
 mkdir -p "${OUT:=$PWD/learning-curve}"
 cd "$OUT"
 mkdir -p data models logs models/prefix logs/prefix
@@ -43,11 +47,11 @@ G=0,0,-9.80665
 TEST_SEED=101; TEST_ROWS=1000; TEST_STRIDE=100
 TRAIN_SEED=1;  TRAIN_ROWS=10000; TRAIN_STRIDE=50
 
-gen() { # preset kind seed rows stride
+gen() { # preset kind seed rows stride [ftwire dataset args]
   local d=data/$1-$2
   [[ -f $d/samples.csv && -f $d/meta.json ]] && grep -q '"complete": true' $d/meta.json && return 0
   rm -rf "$d"; waitbin
-  $CPU "$BIN" dataset --sim "$1" --samples "$4" --seed "$3" --stride "$5" --out "$d" </dev/null \
+  $CPU "$BIN" dataset --sim "$1" --samples "$4" --seed "$3" --stride "$5" --out "$d" "${@:6}" </dev/null \
       > logs/data-$1-$2.out 2> logs/data-$1-$2.err
   tail -n 1 logs/data-$1-$2.out
 }
@@ -57,10 +61,11 @@ truecopy() { # dataset-dir -> dataset-dir-true (tau_x..f_z := true_tau_x..true_f
   mkdir -p $1-true; $CPU python3 "$HERE/truewrench.py" $1/samples.csv $1-true/samples.csv
 }
 
-subset() { # preset N -> data/<preset>-sub<N>
-  local d=data/$1-sub$2
+subset() { # preset N [tag] -> data/<preset>[-tag]-sub<N> from data/<preset>[-tag]-train
+  local t=${3:+-$3}
+  local d=data/$1$t-sub$2
   [[ -f $d/samples.csv ]] && return 0
-  mkdir -p $d; $CPU python3 "$HERE/subset.py" data/$1-train/samples.csv $2 $d/samples.csv
+  mkdir -p $d; $CPU python3 "$HERE/subset.py" data/$1$t-train/samples.csv $2 $d/samples.csv
 }
 
 evaluate() { # name logdir estimate-args...
@@ -155,6 +160,18 @@ for phase in $PHASES; do
           --from data/$p-test/samples.csv --wire $p 2> logs/$p-meanshape.err | tail -n 1 > logs/$p-meanshape.json; }
       cat logs/$p-meanshape.json
     done ;;
+  filter)  # the cable's wrench through the sensing pipeline's low-pass (butterworth2 at FILTER_HZ), as a
+           # deployed ftwire-sensing with `filter:` gives it: same seeds, walk and truth as data/test and
+           # data/train; models trained and judged on the filtered wrench
+    p=cable-3mm-500; f=f$FILTER_HZ; lp=(--filter butterworth2 --cutoff-hz $FILTER_HZ)
+    gen $p $f-test  $TEST_SEED  $TEST_ROWS  $TEST_STRIDE  "${lp[@]}"
+    gen $p $f-train $TRAIN_SEED $TRAIN_ROWS $TRAIN_STRIDE "${lp[@]}"
+    evaluate $p-$f-test-analytic logs --from data/$p-$f-test/samples.csv --backend analytic --wire $p
+    evaluate $p-$f-test-loaded   logs --from data/$p-$f-test/samples.csv --backend loaded --wire $p --gravity $G --rho-a ${RHOA[$p]}
+    for n in 1000 3000; do for s in 0 1 2; do for m in fcnn hybrid; do
+      subset $p $n $f
+      train $p $m $n $s data/$p-$f-sub$n/samples.csv data/$p-$f-test/samples.csv -$f logs models
+    done; done; done ;;
   big)     # 10000 samples (the whole pool), seed 0
     for p in $PRESETS; do for m in hybrid fcnn; do
       train $p $m 10000 0 data/$p-train/samples.csv data/$p-test/samples.csv "" logs models
