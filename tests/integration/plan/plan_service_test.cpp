@@ -141,8 +141,8 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
   ASSERT_TRUE(client.scene->publish(planning_service::to_msg(narrow.scene, 7)));
 
   ChildProcess service({binary("ftwire-plan"), "--config", write_config(kServiceConfig)});
-  ASSERT_TRUE(client.requests->wait_for_readers(1, 20s)) << service.stderr_text();
-  ASSERT_TRUE(client.results->wait_for_writers(1, 20s)) << service.stderr_text();
+  ASSERT_TRUE(client.requests->wait_for_readers(1, scaled(20s))) << service.stderr_text();
+  ASSERT_TRUE(client.results->wait_for_writers(1, scaled(20s))) << service.stderr_text();
   // The scene reader is created before the request reader; give the latched sample a moment
   // (longer in a sanitizer build).
   std::this_thread::sleep_for(500ms * time_scale());
@@ -152,7 +152,7 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
     const geometry::Vec6 bad = (geometry::Vec6() << 0, 0, 1.5 * narrow.wire.c(2), 0, 0, 0).finished();
     const auto t0 = std::chrono::steady_clock::now();
     client.requests->publish(request(11, narrow, bad));
-    const auto r = client.wait(11, 10s);
+    const auto r = client.wait(11, scaled(10s));
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(r.has_value()) << service.stderr_text();
     EXPECT_FALSE(r->success());
@@ -164,7 +164,7 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
   // 2. The narrow passage (default RRT*, dense waypoints): every waypoint re-validated here.
   {
     client.requests->publish(request(12, narrow, narrow.goal));
-    const auto r = client.wait(12, 30s);
+    const auto r = client.wait(12, scaled(30s));
     ASSERT_TRUE(r.has_value()) << service.stderr_text();
     ASSERT_TRUE(r->success()) << r->reason();
     EXPECT_EQ(r->planner(), "RRTstar");
@@ -189,12 +189,12 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
       q.waypoints(20);
       client.requests->publish(q);
     }
-    const auto r23 = client.wait(23, 10s);
+    const auto r23 = client.wait(23, scaled(10s));
     ASSERT_TRUE(r23.has_value());
     EXPECT_FALSE(r23->success());
     EXPECT_NE(r23->reason().find("queue full"), std::string::npos) << r23->reason();
-    const auto r21 = client.wait(21, 30s);
-    const auto r22 = client.wait(22, 30s);
+    const auto r21 = client.wait(21, scaled(30s));
+    const auto r22 = client.wait(22, scaled(30s));
     ASSERT_TRUE(r21.has_value() && r22.has_value()) << service.stderr_text();
     EXPECT_TRUE(r21->success()) << r21->reason();
     EXPECT_TRUE(r22->success()) << r22->reason();
@@ -208,7 +208,7 @@ TEST(PlanService, LatchedSceneNarrowPassageInvalidGoalQueueAndSigterm) {
   }
   // 4. SIGTERM: clean exit 0.
   service.signal(SIGTERM);
-  const auto rc = service.wait(20s);
+  const auto rc = service.wait(scaled(20s));
   ASSERT_TRUE(rc.has_value()) << "ftwire-plan did not stop on SIGTERM";
   EXPECT_EQ(*rc, 0) << service.stderr_text();
 }
@@ -224,7 +224,7 @@ TEST(PlanService, BadConfigurationExits2WithOneLine) {
            {"ftwire-plan:\n  model: loaded\n  line_density_kg_m: 0.02\n  gravity_base: [0, 0]\n",
             "ftwire-plan.gravity_base"}}) {
     ChildProcess p({binary("ftwire-plan"), "--config", write_config(text)});
-    const auto rc = p.wait(20s);
+    const auto rc = p.wait(scaled(20s));
     ASSERT_TRUE(rc.has_value());
     EXPECT_EQ(*rc, 2) << text;
     EXPECT_EQ(count_lines(p.stderr_text()), 1) << p.stderr_text();
@@ -238,7 +238,7 @@ TEST(PlanService, CliPlansOverDds) {
   const std::string out = temp_dir("plan-cli") + "/plan.json";
   ChildProcess cli({binary("ftwire"), "plan", "--scene", scene_path("open"), "--planner", "RRTConnect",
                     "--waypoints", "10", "--out", out, "--domain", std::to_string(domain::kPlan)});
-  ASSERT_EQ(cli.wait(60s), 0) << cli.stderr_text() << service.stderr_text();
+  ASSERT_EQ(cli.wait(scaled(60s)), 0) << cli.stderr_text() << service.stderr_text();
   std::ifstream f(out);
   ASSERT_TRUE(f.good());
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -247,7 +247,7 @@ TEST(PlanService, CliPlansOverDds) {
   // An invalid goal: exit 1 with the reason.
   ChildProcess bad({binary("ftwire"), "plan", "--scene", scene_path("narrow_passage"), "--goal",
                     "0,0,0.0825,0,0,0", "--out", out, "--domain", std::to_string(domain::kPlan)});
-  ASSERT_EQ(bad.wait(60s), 1);
+  ASSERT_EQ(bad.wait(scaled(60s)), 1);
   EXPECT_NE(bad.stderr_text().find("invalid goal"), std::string::npos) << bad.stderr_text();
 }
 

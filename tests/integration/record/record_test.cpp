@@ -82,6 +82,11 @@ std::string file_text(const std::string& path) {
 }
 
 /// Row-name helpers: is `name` a marker column m<k>_? of a marker k ≥ visible?
+/// p<k>_x|y|z: a point of the marker polynomial.
+bool polynomial_column(const std::string& name) {
+  return name.size() >= 4 && name[0] == 'p' && std::isdigit(static_cast<unsigned char>(name[1])) != 0;
+}
+
 bool occluded_marker_column(const std::string& name, double visible) {
   if (name.size() < 4 || name[0] != 'm' || std::isdigit(static_cast<unsigned char>(name[1])) == 0)
     return false;
@@ -208,6 +213,7 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   EXPECT_GT(summary["skipped_stale"].get<std::size_t>(), 100u) << "≈ 150 frames after the kill";
 
   std::size_t state_hits = 0, frame_hits = 0, arm_hits = 0, truth_hits = 0, invalid_rows = 0, full_frames = 0;
+  std::size_t unordered_rows = 0;
   double b_err_max = 0.0, q_err_max = 0.0, tip_err_max = 0.0, a_err_sum = 0.0;
   double t_prev = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -226,8 +232,13 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
     const double visible = t.at(i, "markers_visible");
     const bool valid_state =
         estimation::wire_flags::is_valid(static_cast<std::uint32_t>(t.at(i, "state_flags")));
+    // A frame the marker pipeline could not order (markers_order 0, counted as markers_unordered;
+    // e.g. two markers occluded and the rest shuffled) has no polynomial through it.
+    const bool unordered = t.at(i, "markers_order") == 0.0;
+    if (unordered) ++unordered_rows;
     for (const auto& [name, c] : t.col) {
       if (std::isfinite(t.rows[i][c]) || !valid_state) continue;
+      if (unordered && polynomial_column(name)) continue;
       EXPECT_TRUE(occluded_marker_column(name, visible)) << "row " << i << ": " << name << " is NaN";
     }
     if (!valid_state) ++invalid_rows;
@@ -318,6 +329,9 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   ASSERT_GT(full_frames, n / 2);
   EXPECT_LT(tip_err_max, 1.5e-3);  // mocap noise σ = 0.2 mm per axis: |e| < 1.5 mm is > 6 σ
   EXPECT_LE(invalid_rows, n / 100) << "spikes are rare (10⁻⁴ per sample)";
+  // Every unordered row is one of the frames the recorder counted as unordered, and they are rare.
+  EXPECT_LE(unordered_rows, summary["markers_unordered"].get<std::size_t>());
+  EXPECT_LE(unordered_rows, n / 50);
 
   // meta.json: complete, counts, the uncalibrated sensing output.
   std::ifstream mf(dir + "/meta.json");

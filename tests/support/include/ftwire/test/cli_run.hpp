@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ftwire/test/child_process.hpp"
+#include "ftwire/test/time_scale.hpp"
 
 namespace ftwire::test {
 
@@ -18,13 +19,13 @@ struct CliRun {
   std::string out, err;
 };
 
-/// Runs `ftwire args…` to its end (killed after `timeout`).
+/// Runs `ftwire args…` to its end (killed after `timeout` × time_scale()).
 inline CliRun run_cli(std::vector<std::string> args,
                       std::chrono::milliseconds timeout = std::chrono::seconds(100)) {
   args.insert(args.begin(), binary("ftwire"));
   ChildProcess p(args);
   CliRun r;
-  const auto rc = p.wait(timeout);
+  const auto rc = p.wait(scaled(timeout));
   r.rc = rc ? *rc : -1;
   if (!rc) p.terminate();
   r.out = p.stdout_text();
