@@ -12,7 +12,8 @@ or to clang-tidy itself changes the key, so a change is always checked before it
 The key's preprocessing is clang++'s own (-E -P, the TU's compile command from
 compile_commands.json), so it sees the same #if branches as clang-tidy. Absolute paths of the
 source and build trees are replaced by placeholders, so a clone in another folder gets the same
-keys.
+keys. Keys depend on the build configuration (macros such as FTWIRE_HAVE_TORCH reach the
+preprocessor): record them from the release build, the one CI runs.
 
 Usage: tidy.py SRC BUILD [--scope REGEX] [--update] [--full] [-j N]
   --update  rewrite tidy-clean.txt with the keys of every TU in scope found clean (run it after
