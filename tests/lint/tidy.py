@@ -130,13 +130,14 @@ def main():
     tus = project_tus(src, build, a.scope)
     if not tus:
         fail(f"no translation unit in scope '{a.scope}' in {build}/compile_commands.json")
-    keys = {}
-    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        for rel, key, err in pool.map(lambda t: key_of(t[0], t[1], src, build, clangxx, salt), tus):
-            if key is None:
-                print(f"tidy: {rel}: preprocessing failed, checking it: {' | '.join(err)}",
-                      file=sys.stderr)
-            keys[rel] = key
+    keys = {rel: None for rel, _ in tus}
+    if a.update or not a.full:  # a full check that records nothing needs no key
+        with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+            for rel, key, err in pool.map(lambda t: key_of(t[0], t[1], src, build, clangxx, salt), tus):
+                if key is None:
+                    print(f"tidy: {rel}: preprocessing failed, checking it: {' | '.join(err)}",
+                          file=sys.stderr)
+                keys[rel] = key
     todo = [rel for rel, _ in tus if keys[rel] is None or recorded.get(rel) != keys[rel]]
 
     failed = []

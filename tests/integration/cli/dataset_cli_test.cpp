@@ -8,48 +8,26 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "ftwire/test/child_process.hpp"
 #include "ftwire/test/cli_run.hpp"
+#include "ftwire/test/csv_table.hpp"
 
 namespace {
 
 using ftwire::test::one_line;
 using ftwire::test::run_cli;
 
-/// samples.csv as columns by name.
-std::map<std::string, std::vector<double>> read_columns(const std::filesystem::path& csv) {
-  std::ifstream f(csv);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream h(line);
-    std::string n;
-    while (std::getline(h, n, ',')) names.push_back(n);
-  }
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(f, line)) {
-    std::stringstream r(line);
-    std::string cell;
-    for (std::size_t i = 0; std::getline(r, cell, ','); ++i)
-      if (i < names.size()) cols[names[i]].push_back(cell.empty() ? NAN : std::stod(cell));
-  }
-  return cols;
-}
-
 /// RMS over the three force axes of the standard deviation of measured − true force, N (per
 /// axis: the uncalibrated sensor's cross-talk gives each axis its own offset).
-double force_error_sd(std::map<std::string, std::vector<double>>& c) {
+double force_error_sd(const ftwire::test::CsvTable& c) {
   double var = 0;
-  for (const char* ax : {"f_x", "f_y", "f_z"}) {
-    const auto& m = c[ax];
-    const auto& t = c[std::string("true_") + ax];
+  for (const std::string ax : {"f_x", "f_y", "f_z"}) {
+    const auto m = c.column(ax);
+    const auto t = c.column("true_" + ax);
     double s = 0, s2 = 0;
     const std::size_t n = std::min(m.size(), t.size());
     for (std::size_t i = 0; i < n; ++i) {
@@ -87,17 +65,17 @@ TEST(DatasetCli, LowPassFilterKeepsTheWalkAndCutsTheForceNoiseByItsBandwidth) {
   ASSERT_EQ(lp.rc, 0) << lp.err;
   EXPECT_EQ(ftwire::test::last_json(lp.out).at("rows"), 200);
 
-  auto a = read_columns(dir / "raw" / "samples.csv");
-  auto b = read_columns(dir / "lp" / "samples.csv");
-  ASSERT_EQ(a["f_x"].size(), 200U);
-  ASSERT_EQ(b["f_x"].size(), 200U);
+  const auto a = ftwire::test::read_csv_table((dir / "raw" / "samples.csv").string());
+  const auto b = ftwire::test::read_csv_table((dir / "lp" / "samples.csv").string());
+  ASSERT_EQ(a.rows.size(), 200U);
+  ASSERT_EQ(b.rows.size(), 200U);
   // The filter sits after the world: truth, arm and markers are the same rows bit for bit.
   for (const char* col :
        {"true_f_x", "true_tau_y", "true_b_x", "true_b_qw", "b_x", "b_qz", "m0_x", "m10_z"}) {
-    ASSERT_EQ(a.count(col), 1U) << col;
-    EXPECT_TRUE(same(a[col], b[col])) << col;
+    ASSERT_EQ(a.col.count(col), 1U) << col;
+    EXPECT_TRUE(same(a.column(col), b.column(col))) << col;
   }
-  EXPECT_NE(a["f_x"], b["f_x"]);
+  EXPECT_NE(a.column("f_x"), b.column("f_x"));
 
   // Unfiltered: one 100 Hz sample per row, error ≈ the sensor's 0.05 N noise.
   const double sd_raw = force_error_sd(a);

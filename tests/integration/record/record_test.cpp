@@ -39,6 +39,7 @@
 #include "ftwire/estimation/wire_state_flags.hpp"
 #include "ftwire/sensing/calibration_procedure.hpp"
 #include "ftwire/test/chain_config.hpp"
+#include "ftwire/test/csv_table.hpp"
 #include "ftwire/test/domains.hpp"
 #include "service_harness.hpp"
 
@@ -46,27 +47,6 @@ namespace ftwire::test {
 namespace {
 using namespace std::chrono_literals;
 namespace msg = wire_msgs::msg;
-
-struct Table {
-  std::map<std::string, std::size_t> col;
-  std::vector<std::vector<double>> rows;
-  [[nodiscard]] double at(std::size_t r, const std::string& name) const { return rows[r].at(col.at(name)); }
-};
-Table read_table(const std::string& path) {
-  Table t;
-  std::ifstream f(path);
-  std::string line, cell;
-  std::getline(f, line);
-  std::stringstream hs(line);
-  for (std::size_t i = 0; std::getline(hs, cell, ','); ++i) t.col[cell] = i;
-  while (std::getline(f, line)) {
-    std::vector<double> r;
-    std::stringstream ss(line);
-    while (std::getline(ss, cell, ',')) r.push_back(std::strtod(cell.c_str(), nullptr));
-    t.rows.push_back(std::move(r));
-  }
-  return t;
-}
 
 nlohmann::json last_json_line(const std::string& out) {
   std::stringstream ss(out);
@@ -81,12 +61,12 @@ std::string file_text(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-/// Row-name helpers: is `name` a marker column m<k>_? of a marker k ≥ visible?
-/// p<k>_x|y|z: a point of the marker polynomial.
+/// Row-name helpers: is `name` a point p<k>_x|y|z of the marker polynomial?
 bool polynomial_column(const std::string& name) {
   return name.size() >= 4 && name[0] == 'p' && std::isdigit(static_cast<unsigned char>(name[1])) != 0;
 }
 
+/// Is `name` a marker column m<k>_? of a marker k ≥ visible?
 bool occluded_marker_column(const std::string& name, double visible) {
   if (name.size() < 4 || name[0] != 'm' || std::isdigit(static_cast<unsigned char>(name[1])) == 0)
     return false;
@@ -176,7 +156,7 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   // Every row parses with the project's reader (estimate, calibrate --from).
   std::vector<sensing::CalibrationRecord> recs;
   ASSERT_EQ(sensing::read_calibration_csv(dir + "/samples.csv", recs), std::nullopt);
-  const Table t = read_table(dir + "/samples.csv");
+  const CsvTable t = read_csv_table(dir + "/samples.csv");
   ASSERT_EQ(t.rows.size(), recs.size());
   const std::size_t n = t.rows.size();
   const auto n_before = static_cast<std::size_t>(count_lines(before.substr(0, before_end)) - 1);

@@ -24,13 +24,9 @@
 namespace ftwire::test {
 namespace {
 using namespace std::chrono_literals;
+// Waits for ftwire-sim to build its world and match the test's endpoints are scaled(): the
+// ASan-built simulator's rod numerics run 4–90× slower.
 namespace topics = dds::topics;
-
-/// How long ftwire-sim may take to build its world and match the test's endpoints: 20 s, times
-/// FTWIRE_TEST_TIME_SCALE (the ASan-built simulator's rod numerics run 4–90× slower).
-std::chrono::milliseconds start_wait() {
-  return std::chrono::milliseconds(static_cast<long long>(20000.0 * time_scale()));
-}
 
 std::string write_config(const std::string& body) {
   const std::string path = temp_dir("sim") + "/sim.yaml";
@@ -59,10 +55,10 @@ TEST(SimService, CommandInArmStateWrenchMarkersAndTruthOut) {
                                                                dds::Role::kCommand);
   dds::Requester<wire_msgs::msg::ServiceCommandPubSubType, wire_msgs::msg::ServiceReplyPubSubType> svc(
       p, topics::kServiceCommand, topics::kServiceReply, "sim-test");
-  ASSERT_TRUE(svc.wait_for_peer(start_wait())) << sim.stderr_text();
-  ASSERT_TRUE(cmd.wait_for_readers(1, start_wait()));
-  ASSERT_TRUE(truth.wait_for_writers(1, start_wait()));
-  ASSERT_TRUE(raw.wait_for_writers(1, start_wait()));
+  ASSERT_TRUE(svc.wait_for_peer(scaled(20s))) << sim.stderr_text();
+  ASSERT_TRUE(cmd.wait_for_readers(1, scaled(20s)));
+  ASSERT_TRUE(truth.wait_for_writers(1, scaled(20s)));
+  ASSERT_TRUE(raw.wait_for_writers(1, scaled(20s)));
 
   int ticks = 0;
   auto step = [&](int n) {
@@ -156,8 +152,8 @@ TEST(SimService, UnreachableCommandIsRefusedWithAReason) {
                                                                dds::Role::kCommand);
   dds::Requester<wire_msgs::msg::ServiceCommandPubSubType, wire_msgs::msg::ServiceReplyPubSubType> svc(
       p, topics::kServiceCommand, topics::kServiceReply, "sim-test-2");
-  ASSERT_TRUE(svc.wait_for_peer(start_wait()));
-  ASSERT_TRUE(cmd.wait_for_readers(1, start_wait()));
+  ASSERT_TRUE(svc.wait_for_peer(scaled(20s)));
+  ASSERT_TRUE(cmd.wait_for_readers(1, scaled(20s)));
   wire_msgs::msg::GripperCommand c;
   c.request_id(9);
   geometry::Pose far = geometry::Pose::Identity();
