@@ -250,6 +250,7 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
   const auto deadline_ns = static_cast<std::int64_t>(cfg_.feedback_deadline_s * 1e9);
   const auto refresh_ns = static_cast<std::int64_t>(cfg_.command_refresh_s * 1e9);
   std::int64_t refreshed_ns = t0;
+  std::string held_on_gap;  ///< why this step's motion was held on a feedback gap (empty: it was not)
   while (true) {
     const std::int64_t now = steady_ns();
     // A command executes: keep the arm's watchdog fed, and never let it move on dead feedback —
@@ -263,12 +264,23 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
       lock.lock();
       continue;
     }
-    if (executing && deadline_ns > 0 && last_arm_ns_ && now - *last_arm_ns_ <= deadline_ns &&
-        now - gate_.monitor().last_ns() > deadline_ns) {
+    if (executing && held_on_gap.empty() && deadline_ns > 0 && last_arm_ns_ &&
+        now - *last_arm_ns_ <= deadline_ns && now - gate_.monitor().last_ns() > deadline_ns) {
+      // The arm never moves on dead feedback: hold at once. A gap that closes within
+      // stale_timeout (a loaded machine, a lost burst) costs a pause, not the task: the step's
+      // feedback is then taken where the arm stopped. One that does not ends the task (below).
       char buf[160];
-      std::snprintf(buf, sizeof buf, "no valid wire state for %.3f s while the arm moves (deadline %.3f s)",
+      std::snprintf(buf, sizeof buf,
+                    "held after no valid wire state for %.3f s while the arm moved (deadline %.3f s)",
                     gate_.monitor().age_s(now), cfg_.feedback_deadline_s);
-      return Verdict{StopReason::kStale, buf};
+      held_on_gap = buf;
+      spdlog::warn("ftwire-arm: {}; resuming if valid wire states return within {:.2f} s", held_on_gap,
+                   cfg_.stale_timeout_s);
+      lock.unlock();
+      const auto hold_id = hold();
+      lock.lock();
+      if (hold_id) gate_.command_sent(*hold_id, steady_ns());  // the feedback is taken on the hold
+      continue;
     }
     if (quit_) return Verdict{StopReason::kStopRequest, "ftwire-arm is shutting down"};
     if (stop_request_) return Verdict{StopReason::kStopRequest, "requested by " + stop_request_->client()};
@@ -290,7 +302,7 @@ ArmService::Feedback ArmService::wait_feedback(std::unique_lock<std::mutex>& loc
       char buf[128];
       std::snprintf(buf, sizeof buf, "no valid wire state for %.2f s (timeout %.2f s)",
                     gate_.monitor().age_s(now), cfg_.stale_timeout_s);
-      return Verdict{StopReason::kStale, buf};
+      return Verdict{StopReason::kStale, held_on_gap.empty() ? std::string(buf) : held_on_gap + "; " + buf};
     }
     if (!last_arm_ns_ && now - t0 > start_ns) {
       return Verdict{StopReason::kDriver, "no arm state (ArmState or measured poses) received within " +
@@ -453,15 +465,16 @@ control::Feedback ArmService::feedback(const rod::WireParams& model, const contr
   return f;
 }
 
-void ArmService::hold() {
+std::optional<std::uint64_t> ArmService::hold() {
   if (auto s = driver_->state()) {
     const std::uint64_t id = next_command_id_++;
     last_sent_id_.store(id);
     if (!driver_->hold(s->b, id)) spdlog::error("ftwire-arm: hold command {} was not published", id);
     if (ctx_ != nullptr) ctx_->health->count_out();
-  } else {
-    spdlog::warn("ftwire-arm: cannot hold: no ArmState received yet");
+    return id;
   }
+  spdlog::warn("ftwire-arm: cannot hold: no ArmState received yet");
+  return std::nullopt;
 }
 
 std::uint64_t ArmService::send(const control::Pose& target) {

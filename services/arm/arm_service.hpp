@@ -65,8 +65,8 @@ class ArmService : public service::Service {
   control::Feedback feedback(const rod::WireParams& model, const control::Loading& load,
                              const control::Vec6& a_avg, const Rest& rest, const control::Pose& b,
                              const std::optional<control::Vec6>& seed);
-  /// Sends a command holding the arm's last reported pose (if any).
-  void hold();
+  /// Sends a command holding the arm's last reported pose (if any); returns its id.
+  std::optional<std::uint64_t> hold();
   std::uint64_t send(const control::Pose& target);
   void status(const Request& r, std::uint8_t state, double progress, double error, int step, int waypoint,
               const std::string& reason);

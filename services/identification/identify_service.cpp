@@ -189,6 +189,12 @@ void IdentifyService::start(service::Context& ctx) {
                    estimator_->state().updates, state_file_.string());
     }
   }
+  // An operator's hold survives a crash and a restart: a restarted service that sampled again
+  // would move a latched estimate the operator froze (e.g. before a contact task).
+  if (const auto marker = hold_file(); !marker.empty() && std::filesystem::exists(marker)) {
+    held_.store(true);
+    spdlog::info("{}: sampling held ({} exists; `resume` lifts it)", name(), marker.string());
+  }
   if (!restore_note.empty()) {
     spdlog::warn("{}: {}", name(), restore_note);
     ctx.health->set_error(restore_note);
@@ -339,13 +345,17 @@ void IdentifyService::on_command(const wire_msgs::msg::ServiceCommand& c) {
   if (cmd.verb == "hold" || cmd.verb == "resume") {
     const bool hold = cmd.verb == "hold";
     held_.store(hold);
+    const auto marker_error = persist_hold(hold);
+    if (marker_error) set_error(*marker_error);
     {
       // The rest period in progress is not sampled after a resume: it may have begun while held.
       std::lock_guard lock(sample_mutex_);
       rest_sampled_ = true;
       window_.clear();
     }
-    reply(cmd, true, hold ? "sampling held; the estimate stays latched" : "sampling resumed");
+    reply(cmd, true,
+          std::string(hold ? "sampling held; the estimate stays latched" : "sampling resumed") +
+              (marker_error ? "; " + *marker_error : ""));
     return;
   }
   reply(cmd, false, "unknown verb '" + cmd.verb + "' (expected: reset, status, hold, resume)");
@@ -473,6 +483,30 @@ void IdentifyService::publish(const id::Estimate& e) {
   }
   spdlog::info("{}: c = [{:.5g}, {:.5g}, {:.5g}] N·m², L = {:.5g} m, {} samples, {}converged ({})", name(),
                e.c(0), e.c(1), e.c(2), e.L, e.samples, e.converged ? "" : "not ", m.method());
+}
+
+std::filesystem::path IdentifyService::hold_file() const {
+  if (state_file_.empty()) return {};
+  auto marker = state_file_;
+  marker += ".held";
+  return marker;
+}
+
+std::optional<std::string> IdentifyService::persist_hold(bool held) const {
+  const auto marker = hold_file();
+  if (marker.empty()) return std::nullopt;
+  std::error_code ec;
+  if (!held) {
+    std::filesystem::remove(marker, ec);
+    if (ec) return "hold marker " + marker.string() + " not removed: " + ec.message();
+    return std::nullopt;
+  }
+  if (marker.has_parent_path()) std::filesystem::create_directories(marker.parent_path(), ec);
+  std::ofstream out(marker, std::ios::trunc);
+  out << "held\n";
+  out.close();
+  if (!out) return "hold marker " + marker.string() + " not written: the hold will not survive a restart";
+  return std::nullopt;
 }
 
 void IdentifyService::persist() {

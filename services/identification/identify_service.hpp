@@ -98,6 +98,11 @@ class IdentifyService final : public service::Service {
   SamplingConfig sampling_;
   identification::EstimatorConfig estimator_config_;
   std::filesystem::path state_file_;  ///< empty: no persistence
+  /// `<state_file>.held`: present while sampling is held (`hold`), so a hold survives a restart;
+  /// empty without a state file.
+  std::filesystem::path hold_file() const;
+  /// Writes (held) or removes the hold marker; an error message on failure.
+  std::optional<std::string> persist_hold(bool held) const;
   int max_updates_per_sample_ = 3;
   std::string frame_id_ = "base_wire";
   /// Gravity in the world frame, m/s² (estimator.gravity.world), rotated into the base wire

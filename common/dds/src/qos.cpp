@@ -48,6 +48,12 @@ void apply(Q& q, Role role, const QosOptions& opt) {
 }
 }  // namespace
 
+/// History depth of a Health reader. Health is unkeyed and every service writes it, so a
+/// reader's history is one queue for all writers: keep-last 1 there loses a report whenever two
+/// services' reports arrive between two takes (seen: one service at 0.25 Hz of its 1 Hz). The
+/// writers keep only their newest report.
+constexpr int kHealthReaderDepth = 64;
+
 fd::DataWriterQos writer_qos(Role role, const QosOptions& opt) {
   fd::DataWriterQos q = fd::DATAWRITER_QOS_DEFAULT;
   apply(q, role, opt);
@@ -61,6 +67,7 @@ fd::DataWriterQos writer_qos(Role role, const QosOptions& opt) {
 fd::DataReaderQos reader_qos(Role role, const QosOptions& opt) {
   fd::DataReaderQos q = fd::DATAREADER_QOS_DEFAULT;
   apply(q, role, opt);
+  if (role == Role::kHealth) q.history().depth = kHealthReaderDepth;
   return q;
 }
 

@@ -40,6 +40,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -63,6 +64,20 @@
 
 namespace ftwire::cli {
 namespace {
+
+/// The last `n` lines of the text file `path` ("(no log)" when it cannot be read).
+std::string tail_lines(const std::string& path, std::size_t n) {
+  std::ifstream in(path);
+  if (!in) return "(no log)";
+  std::deque<std::string> last;
+  for (std::string line; std::getline(in, line);) {
+    last.push_back(std::move(line));
+    if (last.size() > n) last.pop_front();
+  }
+  std::string out;
+  for (const auto& line : last) out += line + "\n";
+  return out;
+}
 using namespace std::chrono_literals;
 using json = nlohmann::json;
 using geometry::Vec6;
@@ -578,7 +593,19 @@ void FaultExperiment::run_case(system::System& sys, Case& c, const control::Expe
   }
   c.recovered = check_recovery(sys, c, next);
   sys.say(c.service + " restarted: " + c.recovery);
-  if (!c.recovered) c.failures.push_back("not recovered: " + c.recovery);
+  if (!c.recovered) {
+    c.failures.push_back("not recovered: " + c.recovery);
+    // The restarted service's own account, and the arm's when it did not resume: a CI run
+    // keeps only this output.
+    std::vector<std::string> who{c.service};
+    if (c.service != "ftwire-arm" && c.recovery.find("did not resume") != std::string::npos)
+      who.emplace_back("ftwire-arm");
+    for (const auto& w : who) {
+      // The restarted process logs as `<name>-1` (one kill per service and seed).
+      const std::string log = sys.dir() + "/logs/" + w + "-1.stderr";
+      sys.say("last lines of " + log + ":\n" + tail_lines(log, 8));
+    }
+  }
 }
 
 void FaultExperiment::run_seed(std::uint64_t seed,

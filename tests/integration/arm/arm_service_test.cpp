@@ -18,6 +18,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "ftwire/control/forward_model.hpp"
 #include "ftwire/dds/convert.hpp"
@@ -46,7 +47,8 @@ Vec6 from_hat(double t1, double t2, double t3, double f1, double f2, double f3) 
 const Vec6 kStart = from_hat(0.2, 1.0, -0.5, 1.0, 3.0, -2.0);
 const Vec6 kGoal = from_hat(-0.5, 0.5, 0.5, -2.0, 4.0, 1.0);  // straight line from kStart stable
 
-/// The simulator: executes a command after `motion` (moving = true meanwhile), the wire follows
+/// The simulator: executes a command after move_time (20 ms unless set; moving = true
+/// meanwhile), the wire follows
 /// by shooting from the previous equilibrium. WireState at 100 Hz, ArmState at 50 Hz. With an
 /// active `load` the wire is the gravity-loaded rod, and ArmState carries the base gripper's
 /// world orientation (identity: g_base = g_world) when `report_base` is set. With `wire_on`
@@ -78,6 +80,27 @@ class Sim {
     hook_ = std::move(f);
   }
   void publish_wire(bool on) { wire_on_ = on; }
+  /// No WireState for `gap` from now on, then the stream resumes.
+  void cut_wire_for(std::chrono::milliseconds gap) {
+    std::lock_guard lock(mutex_);
+    wire_back_ = std::chrono::steady_clock::now() + gap;
+  }
+  /// How long a command takes to execute from its arrival.
+  void set_move_time(std::chrono::milliseconds t) {
+    std::lock_guard lock(mutex_);
+    move_time_ = t;
+  }
+  /// Hold commands received, and the arrival time of the first (dds::now_ns, 0 if none), and
+  /// whether the arm was still moving on a command when it came.
+  int holds() const { return holds_.load(); }
+  std::int64_t first_hold_ns() const { return first_hold_ns_.load(); }
+  bool first_hold_while_moving() const { return first_hold_while_moving_.load(); }
+  /// Motion (not hold) commands received after dds::now_ns() `t_ns`.
+  int motions_after(std::int64_t t_ns) const {
+    std::lock_guard lock(mutex_);
+    return static_cast<int>(
+        std::count_if(motion_ns_.begin(), motion_ns_.end(), [&](std::int64_t t) { return t > t_ns; }));
+  }
   /// From now on the arm refuses every command (stays where it is), as an out-of-reach target.
   void refuse(bool on) { refuse_ = on; }
   void collision() {
@@ -120,9 +143,17 @@ class Sim {
       if (!c.hold() && count_ > 0 && c.request_id() == pending_id_ &&
           dds::from_msg(c.target()).isApprox(last_target_, 0.0))
         return;
+      if (c.hold()) {
+        if (holds_++ == 0) {
+          first_hold_ns_ = dds::now_ns();
+          first_hold_while_moving_ = moving_;
+        }
+      } else {
+        motion_ns_.push_back(dds::now_ns());
+      }
       pending_id_ = c.request_id();
       last_target_ = dds::from_msg(c.target());
-      due_ = std::chrono::steady_clock::now() + 20ms;
+      due_ = std::chrono::steady_clock::now() + move_time_;
       moving_ = true;
       n = ++count_;
       hook = hook_;
@@ -173,7 +204,12 @@ class Sim {
         next_arm = now + 20ms;
       }
       if (now >= next_wire) {
-        if (wire_on_) {
+        bool cut = false;
+        {
+          std::lock_guard lock(mutex_);
+          cut = now < wire_back_;
+        }
+        if (wire_on_ && !cut) {
           wire_msgs::msg::WireState w;
           w.header().stamp(dds::to_msg_time(dds::now_ns()));
           w.a(dds::to_array(a()));
@@ -199,6 +235,12 @@ class Sim {
   std::uint64_t last_id_ = 0;
   std::string status_ = "ok";
   std::chrono::steady_clock::time_point due_;
+  std::chrono::milliseconds move_time_{20};
+  std::chrono::steady_clock::time_point wire_back_;  ///< no WireState before this
+  std::vector<std::int64_t> motion_ns_;              ///< arrival of each motion command (dds::now_ns)
+  std::atomic<int> holds_{0};
+  std::atomic<std::int64_t> first_hold_ns_{0};
+  std::atomic<bool> first_hold_while_moving_{false};
   std::function<void(int)> hook_;
   std::atomic<int> count_{0};
   std::atomic<bool> wire_on_{true};
@@ -395,6 +437,55 @@ TEST(ArmService, StaleWireStateStops) {
   const double after = static_cast<double>(end_ns - cut_ns.load()) * 1e-9;
   EXPECT_GT(after, 0.3);
   EXPECT_LT(after, 2.0) << "stopped within the timeout plus latency";
+}
+
+/// A gap in the wire states while a command executes (a loaded machine, a lost burst, a killed
+/// ftwire-sensing): the arm holds within feedback_deadline. When valid states come back within
+/// stale_timeout the task goes on from where the arm stopped and succeeds; when they do not, it
+/// stops stale and no motion command follows the gap.
+TEST(ArmService, FeedbackGapWhileMovingHoldsAtTheDeadlineAndResumesWhenItCloses) {
+  Rig rig("  stale_timeout: 0.5\n  feedback_deadline: 0.06\n");
+  rig.sim.set_move_time(300ms);  // a motion long enough for the deadline to fall inside it
+  ASSERT_TRUE(rig.ready()) << rig.arm.stderr_text();
+  std::atomic<std::int64_t> cut_ns{0};
+  rig.sim.on_command_count([&](int n) {
+    if (n == 2 && cut_ns.load() == 0) {
+      cut_ns = dds::now_ns();
+      rig.sim.cut_wire_for(200ms);  // > the deadline, < stale_timeout
+    }
+  });
+  const auto done = run(rig.client, goto_request(kGoal), nullptr, 60s);
+  ASSERT_TRUE(done) << rig.arm.stderr_text();
+  EXPECT_EQ(done->state(), S::SUCCEEDED) << done->reason();
+  EXPECT_LT(rod::distance(kWire, rig.sim.a(), kGoal), 0.02);
+  ASSERT_GE(rig.sim.holds(), 1) << "the gap must hold the arm";
+  EXPECT_TRUE(rig.sim.first_hold_while_moving()) << "held mid-motion, not after it";
+  const double hold_after_s = static_cast<double>(rig.sim.first_hold_ns() - cut_ns.load()) * 1e-9;
+  EXPECT_GT(hold_after_s, 0.04) << "not before the deadline (the last state came ≤ 10 ms before the cut)";
+  EXPECT_LT(hold_after_s, 0.2) << "within the deadline plus latency, before the stream came back";
+  std::printf(
+      "[ measured ] feedback gap of 200 ms mid-motion: hold %.0f ms after the cut, task resumed, %u steps\n",
+      hold_after_s * 1e3, done->step());
+
+  // The same gap that does not close: STOPPED stale at stale_timeout, the hold named, and no
+  // motion command after the cut.
+  std::atomic<std::int64_t> cut2_ns{0};
+  const int before = rig.sim.commands();
+  const int holds_before = rig.sim.holds();
+  rig.sim.on_command_count([&](int n) {
+    if (n == before + 2 && cut2_ns.load() == 0) {
+      cut2_ns = dds::now_ns();
+      rig.sim.cut_wire_for(60s);
+    }
+  });
+  const auto stopped = run(rig.client, goto_request(kStart), nullptr, 60s);
+  ASSERT_TRUE(stopped) << rig.arm.stderr_text();
+  EXPECT_EQ(stopped->state(), S::STOPPED) << stopped->reason();
+  EXPECT_EQ(stopped->reason().rfind("stale: held after no valid wire state for", 0), 0u) << stopped->reason();
+  EXPECT_NE(stopped->reason().find("timeout 0.50 s"), std::string::npos) << stopped->reason();
+  EXPECT_GT(rig.sim.holds(), holds_before);
+  ASSERT_GT(cut2_ns.load(), 0);
+  EXPECT_EQ(rig.sim.motions_after(cut2_ns.load()), 0) << "a motion command after the feedback stopped";
 }
 
 TEST(ArmService, FreshStartWaitsForTheFirstWireState) {

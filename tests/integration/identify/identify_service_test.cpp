@@ -382,10 +382,25 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
   EXPECT_TRUE(st["held"].get<bool>()) << st.dump();
   EXPECT_EQ(st["samples"].get<int>(), 0) << st.dump();
   EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
+  // A hold survives a crash: SIGKILL, restart, still held and still not sampling.
+  auto marker = state_file_;
+  marker += ".held";
+  EXPECT_TRUE(std::filesystem::exists(marker));
+  service_->signal(SIGKILL);
+  service_->wait(10s);
+  ASSERT_NO_FATAL_FAILURE(start_service());
+  st = status();
+  EXPECT_TRUE(st["held"].get<bool>()) << "a restart must keep the hold: " << st.dump();
+  visit(poses[2].second, poses[2].first);
+  pause_world();
+  st = status();
+  EXPECT_EQ(st["samples"].get<int>(), 0) << st.dump();
+  EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
   held = command("resume");
   ASSERT_TRUE(held);
   EXPECT_TRUE(held->ok()) << held->message();
   EXPECT_FALSE(status()["held"].get<bool>());
+  EXPECT_FALSE(std::filesystem::exists(marker)) << "resume lifts the persisted hold";
 
   // 6. Degenerate data (every sample at one pose): a status, never a WireParams.
   ParamsSub watch(participant_, dds::topics::kParams, dds::Role::kLatched);

@@ -495,8 +495,11 @@ int main(int argc, char** argv) {
   };
   const double d0 = dist(a_start);
   const double d1 = dist(a_end);
-  checks.expect(d1 < 0.35 * d0 && d1 < 0.2, "goal reached",
-                "measured distance to the goal %.4f -> %.4f (normalised)", d0, d1);
+  // The goto ends once ftwire-arm's own error is below its tolerance (2 × the feedback
+  // resolution, 0.18–0.20 here); this average of the last wrenches adds noise of the same order,
+  // so the bound is a fraction of the start distance, not the tolerance itself (seen: 0.2009).
+  checks.expect(d1 < 0.07 * d0, "goal reached", "measured distance to the goal %.4f -> %.4f (normalised)", d0,
+                d1);
 
   const char* topics[] = {
       "rt/wire/ft",     "rt/wire/ft_raw",       "rt/wire/markers",         "rt/wire/arm_state",

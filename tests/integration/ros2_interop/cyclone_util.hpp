@@ -18,6 +18,9 @@ namespace ftwire::interop {
 /// ftwire's QoS roles (common/dds/qos.hpp), spelled in Cyclone's API.
 enum class Role { kSensor, kCommand, kLatched, kReliable, kHealth };
 
+/// History depth of a Health reader (as ftwire's, common/dds/src/qos.cpp).
+inline constexpr int kHealthReaderDepth = 64;
+
 /// QoS of a reader or writer of `role`. A writer of kCommand offers the 1 s deadline ftwire's
 /// command readers request: without it (DDS default: infinite) they never match.
 inline dds_qos_t* qos(Role role) {
@@ -97,6 +100,9 @@ class Reader {
       : name_(name), on_sample_(std::move(on_sample)) {
     dds_qos_t* q = qos(role == Role::kCommand ? Role::kReliable : role);  // readers request no deadline
     if (role == Role::kCommand) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+    // Health is unkeyed and every service writes it: a reader's keep-last 1 would be one slot
+    // for all of them, and two reports arriving between two takes would lose one.
+    if (role == Role::kHealth) dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kHealthReaderDepth);
     reader_ = check(dds_create_reader(participant, topic(participant, desc, name), q, nullptr), name);
     dds_delete_qos(q);
   }

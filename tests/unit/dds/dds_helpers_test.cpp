@@ -58,6 +58,10 @@ TEST(Qos, PresetsSetEveryPolicyExplicitly) {
   EXPECT_EQ(health.reliability().kind, fd::BEST_EFFORT_RELIABILITY_QOS);
   EXPECT_EQ(health.liveliness().kind, fd::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_DOUBLE_EQ(health.liveliness().lease_duration.to_ns() * 1e-9, 3.0);
+  // Unkeyed, written by every service: the reader's one history must hold a report of each of
+  // the seven services of a deployment between two takes; the writer keeps only its newest.
+  EXPECT_GE(health.history().depth, 7 * 4);
+  EXPECT_EQ(writer_qos(Role::kHealth).history().depth, 1);
 }
 
 TEST(Topics, UseTheRos2Prefix) {

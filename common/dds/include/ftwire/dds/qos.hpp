@@ -12,7 +12,7 @@ enum class Role {
   kCommand,       ///< reliable, volatile, keep-last 1, deadline: a restarted peer never replays it
   kLatched,       ///< reliable, transient-local, keep-last 1: late joiners get the current value
   kReliable,      ///< reliable, volatile, keep-last 32: requests, replies, status, events
-  kHealth,        ///< best-effort, volatile, keep-last 1, automatic liveliness
+  kHealth,        ///< best-effort, volatile, keep-last 1 (readers: 64), automatic liveliness
 };
 
 struct QosOptions {
