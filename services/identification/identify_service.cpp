@@ -175,6 +175,7 @@ void IdentifyService::start(service::Context& ctx) {
   // Restore the persisted state (same configuration only), else start fresh.
   estimator_ = std::make_unique<id::Estimator>(estimator_config_);
   std::string restore_note;
+  bool restored = false;
   if (!state_file_.empty() && std::filesystem::exists(state_file_)) {
     id::LoadResult loaded = id::load_state(state_file_);
     if (!loaded.estimator) {
@@ -185,15 +186,25 @@ void IdentifyService::start(service::Context& ctx) {
                      " not restored: it was written with another estimator configuration";
     } else {
       estimator_ = std::make_unique<id::Estimator>(std::move(*loaded.estimator));
+      restored = true;
       spdlog::info("{}: restored {} samples, {} updates from {}", name(), estimator_->samples().size(),
                    estimator_->state().updates, state_file_.string());
     }
   }
-  // An operator's hold survives a crash and a restart: a restarted service that sampled again
-  // would move a latched estimate the operator froze (e.g. before a contact task).
+  // An operator's hold survives a crash and a restart with the estimate it froze: a restarted
+  // service that sampled again would move a latched estimate (e.g. frozen before a contact
+  // task). Without that estimate (no state file: a fresh start; or one not restored) a hold
+  // would only keep the service from ever identifying: the marker is dropped.
   if (const auto marker = hold_file(); !marker.empty() && std::filesystem::exists(marker)) {
-    held_.store(true);
-    spdlog::info("{}: sampling held ({} exists; `resume` lifts it)", name(), marker.string());
+    if (restored) {
+      held_.store(true);
+      spdlog::info("{}: sampling held ({} exists; `resume` lifts it)", name(), marker.string());
+    } else {
+      std::error_code ec;
+      std::filesystem::remove(marker, ec);
+      spdlog::info("{}: hold marker {} dropped: no restored estimate to keep latched", name(),
+                   marker.string());
+    }
   }
   if (!restore_note.empty()) {
     spdlog::warn("{}: {}", name(), restore_note);

@@ -354,6 +354,29 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
   EXPECT_EQ(st["samples"].get<int>(), visited) << st.dump();
   EXPECT_EQ(st["samples_taken"].get<int>(), 0) << st.dump();
 
+  // 4b. A hold survives a crash with the estimate it froze: SIGKILL, restart, still held, a rest
+  // pose passes without a sample; `resume` lifts it and removes the marker.
+  auto held = command("hold");
+  ASSERT_TRUE(held);
+  EXPECT_TRUE(held->ok()) << held->message();
+  auto marker = state_file_;
+  marker += ".held";
+  EXPECT_TRUE(std::filesystem::exists(marker));
+  service_->signal(SIGKILL);
+  service_->wait(10s);
+  ASSERT_NO_FATAL_FAILURE(start_service());
+  st = status();
+  EXPECT_TRUE(st["held"].get<bool>()) << "a restart must keep the hold: " << st.dump();
+  visit(poses[0].second, poses[0].first);
+  pause_world();
+  st = status();
+  EXPECT_EQ(st["samples"].get<int>(), visited) << st.dump();
+  EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
+  held = command("resume");
+  ASSERT_TRUE(held);
+  EXPECT_TRUE(held->ok()) << held->message();
+  EXPECT_FALSE(std::filesystem::exists(marker)) << "resume lifts the persisted hold";
+
   // 5. `reset` clears the estimate, the latched value and the state file.
   const auto r = command("reset", "*");
   ASSERT_TRUE(r);
@@ -372,7 +395,7 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
   EXPECT_FALSE(unknown->ok());
 
   // 5b. `hold`: rest periods pass without a sample until `resume` (then sampling goes on).
-  auto held = command("hold");
+  held = command("hold");
   ASSERT_TRUE(held);
   EXPECT_TRUE(held->ok()) << held->message();
   for (int k = 0; k < 2; ++k)
@@ -382,25 +405,10 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
   EXPECT_TRUE(st["held"].get<bool>()) << st.dump();
   EXPECT_EQ(st["samples"].get<int>(), 0) << st.dump();
   EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
-  // A hold survives a crash: SIGKILL, restart, still held and still not sampling.
-  auto marker = state_file_;
-  marker += ".held";
-  EXPECT_TRUE(std::filesystem::exists(marker));
-  service_->signal(SIGKILL);
-  service_->wait(10s);
-  ASSERT_NO_FATAL_FAILURE(start_service());
-  st = status();
-  EXPECT_TRUE(st["held"].get<bool>()) << "a restart must keep the hold: " << st.dump();
-  visit(poses[2].second, poses[2].first);
-  pause_world();
-  st = status();
-  EXPECT_EQ(st["samples"].get<int>(), 0) << st.dump();
-  EXPECT_GT(st["held_states"].get<int>(), 0) << st.dump();
   held = command("resume");
   ASSERT_TRUE(held);
   EXPECT_TRUE(held->ok()) << held->message();
   EXPECT_FALSE(status()["held"].get<bool>());
-  EXPECT_FALSE(std::filesystem::exists(marker)) << "resume lifts the persisted hold";
 
   // 6. Degenerate data (every sample at one pose): a status, never a WireParams.
   ParamsSub watch(participant_, dds::topics::kParams, dds::Role::kLatched);
@@ -415,6 +423,17 @@ TEST_F(IdentifyService, ConvergesPersistsAcrossRestartAndResets) {
       << st.dump();
   EXPECT_NE(st["last_error"].get<std::string>().find("single_pose"), std::string::npos) << st.dump();
   EXPECT_EQ(watch.received(), 0U) << "no estimate may be published from degenerate data";
+
+  // 7. Without its estimate a hold marker is dropped: a fresh start (state file deleted, as
+  // `ftwire experiment` does) must identify, not stay held.
+  held = command("hold");
+  ASSERT_TRUE(held && held->ok());
+  ASSERT_TRUE(std::filesystem::exists(marker));
+  ASSERT_NO_FATAL_FAILURE(stop_service());
+  std::filesystem::remove(state_file_);
+  ASSERT_NO_FATAL_FAILURE(start_service());
+  EXPECT_FALSE(status()["held"].get<bool>()) << "a fresh start must not stay held";
+  EXPECT_FALSE(std::filesystem::exists(marker));
 }
 
 /// Simulated arm for the CLI: executes GripperCommands (moving for 100 ms, then at rest at the
