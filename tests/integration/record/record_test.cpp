@@ -250,10 +250,14 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
         EXPECT_TRUE(found) << "row " << i << ": a marker that was not published";
       }
       EXPECT_EQ(finite, pts.size()) << "row " << i;
-      EXPECT_EQ(t.at(i, "markers_order"), 2.0) << "row " << i;
-      double nearest = 1e9;
-      for (const auto& q : pts) nearest = std::min(nearest, std::hypot(q.x(), q.y(), q.z()));
-      EXPECT_NEAR(recs[i].markers[0].norm(), nearest, 1e-12) << "row " << i;
+      // Ordered from the base (markers_order 2), except a frame the pipeline could not order
+      // (counted in markers_unordered, checked below), which keeps the order it came in.
+      if (!unordered) {
+        EXPECT_EQ(t.at(i, "markers_order"), 2.0) << "row " << i;
+        double nearest = 1e9;
+        for (const auto& q : pts) nearest = std::min(nearest, std::hypot(q.x(), q.y(), q.z()));
+        EXPECT_NEAR(recs[i].markers[0].norm(), nearest, 1e-12) << "row " << i;
+      }
     }
     // The arm state: the message of its stamp, and the simulator's truth of that instant (the
     // sim publishes both with one stamp): b within the mocap's noise (σ = 0.2 mm).
