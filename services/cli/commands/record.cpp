@@ -273,9 +273,12 @@ int run(const Options& o) {
   // known once all five matched or kSettle after the tap was made (discovery: 1 s was too short
   // at a load average of 7, the ArmState writer matched later and row 0 had NaN arm columns);
   // until then triggers wait.
-  constexpr std::int64_t kMaxWait = 2'000'000'000LL;
-  constexpr std::int64_t kMaxStateAge = 500'000'000LL;
+  // kMaxWait outlasts kSettle: rows wait until the streams on the bus are known (a 2 s wait
+  // against the 3 s settle wrote 65 rows without shape columns when ftwire-shape's writer
+  // matched 2.6 s after the tap).
   constexpr auto kSettle = std::chrono::milliseconds(3000);
+  constexpr std::int64_t kMaxWait = 4'000'000'000LL;
+  constexpr std::int64_t kMaxStateAge = 500'000'000LL;
   constexpr unsigned kAllStreams = dataset::kStreamWireState | dataset::kStreamRawWrench |
                                    dataset::kStreamArm | dataset::kStreamMarkers | dataset::kStreamShape;
   constexpr unsigned kUnknown = ~0u;

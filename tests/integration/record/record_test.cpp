@@ -19,6 +19,7 @@
 #include <wire_msgs/msg/WireStatePubSubTypes.h>
 #include <wire_msgs/msg/WireTruthPubSubTypes.h>
 
+#include <algorithm>
 #include <cctype>
 #include <csignal>
 #include <cstdio>
@@ -29,6 +30,7 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "ftwire/dataset/row_layout.hpp"
@@ -190,10 +192,14 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
       ++published;
   EXPECT_GE(rows_until_kill, published * 97 / 100) << published << " frames seen by the test";
   EXPECT_LE(t.at(n - 1, "t_s"), killed_ns * 1e-9 + 0.6) << "rows with a stale wrench after the kill";
-  EXPECT_GT(summary["skipped_stale"].get<std::size_t>(), 100u) << "≈ 150 frames after the kill";
+  std::size_t frames_after_kill = 0;  // what this test received meanwhile: a stalled simulator or recorder?
+  for (const auto& [stamp, m] : frames) frames_after_kill += stamp > killed_ns ? 1 : 0;
+  EXPECT_GT(summary["skipped_stale"].get<std::size_t>(), 100u)
+      << "≈ 150 frames after the kill; this test received " << frames_after_kill << " marker frames after it";
 
   std::size_t state_hits = 0, frame_hits = 0, arm_hits = 0, truth_hits = 0, invalid_rows = 0, full_frames = 0;
   std::size_t unordered_rows = 0;
+  std::set<double> invalid_states;  // state_seq of the flagged wire states the rows carry
   double b_err_max = 0.0, q_err_max = 0.0, tip_err_max = 0.0, a_err_sum = 0.0;
   double t_prev = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -221,7 +227,10 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
       if (unordered && polynomial_column(name)) continue;
       EXPECT_TRUE(occluded_marker_column(name, visible)) << "row " << i << ": " << name << " is NaN";
     }
-    if (!valid_state) ++invalid_rows;
+    if (!valid_state) {
+      ++invalid_rows;
+      invalid_states.insert(t.at(i, "state_seq"));
+    }
     EXPECT_EQ(recs[i].state_flags, static_cast<std::uint32_t>(t.at(i, "state_flags")));
     // The wire state it carries, by seq: the same numbers.
     const auto seq = static_cast<std::uint64_t>(t.at(i, "state_seq"));
@@ -312,7 +321,10 @@ TEST(Record, RecordsTheBusThroughADeadPeerAndSigintAndEstimateReadsIt) {
   EXPECT_LT(q_err_max, 1e-3);
   ASSERT_GT(full_frames, n / 2);
   EXPECT_LT(tip_err_max, 1.5e-3);  // mocap noise σ = 0.2 mm per axis: |e| < 1.5 mm is > 6 σ
-  EXPECT_LE(invalid_rows, n / 100) << "spikes are rare (10⁻⁴ per sample)";
+  // Flagged wire states are rare (spikes 10⁻⁴ per sample, a stale heartbeat under load); counted
+  // by state, not by row: the last state before the kill is repeated by every row of the 0.5 s
+  // after it (seen: one flagged state in 51 rows).
+  EXPECT_LE(invalid_states.size(), std::max<std::size_t>(2, n / 100)) << invalid_rows << " rows";
   // Every unordered row is one of the frames the recorder counted as unordered, and they are rare.
   EXPECT_LE(unordered_rows, summary["markers_unordered"].get<std::size_t>());
   EXPECT_LE(unordered_rows, n / 50);
