@@ -273,11 +273,12 @@ int run(const Options& o) {
   // known once all five matched or kSettle after the tap was made (discovery: 1 s was too short
   // at a load average of 7, the ArmState writer matched later and row 0 had NaN arm columns);
   // until then triggers wait.
-  // kMaxWait outlasts kSettle: rows wait until the streams on the bus are known (a 2 s wait
-  // against the 3 s settle wrote 65 rows without shape columns when ftwire-shape's writer
-  // matched 2.6 s after the tap).
-  constexpr auto kSettle = std::chrono::milliseconds(3000);
-  constexpr std::int64_t kMaxWait = 4'000'000'000LL;
+  // Measured on this 2-core machine: the five streams' first samples came 1.3–3.0 s after the
+  // tap, and a shape writer that matched just after a 3 s settle left row 0 without shape
+  // columns. kMaxWait outlasts kSettle, so rows wait until the streams on the bus are known (a
+  // 2 s wait against a 3 s settle wrote 65 rows without shape columns).
+  constexpr auto kSettle = std::chrono::milliseconds(5000);
+  constexpr std::int64_t kMaxWait = 6'000'000'000LL;
   constexpr std::int64_t kMaxStateAge = 500'000'000LL;
   constexpr unsigned kAllStreams = dataset::kStreamWireState | dataset::kStreamRawWrench |
                                    dataset::kStreamArm | dataset::kStreamMarkers | dataset::kStreamShape;
