@@ -274,9 +274,9 @@ int run(const Options& o) {
   // at a load average of 7, the ArmState writer matched later and row 0 had NaN arm columns);
   // until then triggers wait.
   // Measured on this 2-core machine: the five streams' first samples came 0.01–3.0 s after the
-  // tap (skipped_waiting 1–301 frames over 30 runs), and a shape writer that matched just after a 3 s settle left row 0 without shape
-  // columns. kMaxWait outlasts kSettle, so rows wait until the streams on the bus are known (a
-  // 2 s wait against a 3 s settle wrote 65 rows without shape columns).
+  // tap (skipped_waiting 1–301 frames over 30 runs), and a shape writer that matched just after a 3 s settle
+  // left row 0 without shape columns. kMaxWait outlasts kSettle, so rows wait until the streams on the bus
+  // are known (a 2 s wait against a 3 s settle wrote 65 rows without shape columns).
   constexpr auto kSettle = std::chrono::milliseconds(5000);
   constexpr std::int64_t kMaxWait = 6'000'000'000LL;
   constexpr std::int64_t kMaxStateAge = 500'000'000LL;
